@@ -1,0 +1,2 @@
+//! The MTR runtime.
+#![no_std]

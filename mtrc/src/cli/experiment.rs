@@ -1,0 +1,9 @@
+//! `mtrc experiment` (being built).
+use super::Ui;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {}
+
+pub fn run(_args: Args, _ui: Ui) -> anyhow::Result<()> {
+    anyhow::bail!("`mtrc experiment` is not built yet")
+}

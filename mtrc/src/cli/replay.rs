@@ -1,0 +1,9 @@
+//! `mtrc replay` (being built).
+use super::Ui;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {}
+
+pub fn run(_args: Args, _ui: Ui) -> anyhow::Result<()> {
+    anyhow::bail!("`mtrc replay` is not built yet")
+}

@@ -1,0 +1,8 @@
+//! `mtrc`: the offline MTR compiler, as a library.
+//!
+//! Data flows one way: [`read`] a map file into a [`map::Map`] → [`compile`]
+//! (distance transform → approximate medial axis → per-edge MTRs → pruning)
+//! into a [`model::Compiled`] → [`mtrfile`] writes `.mtr` bytes. [`render`]
+//! draws any stage.
+pub mod map;
+pub mod model;

@@ -1,0 +1,1 @@
+//! Workspace-level integration and golden tests live in `tests/tests/`.
