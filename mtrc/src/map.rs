@@ -128,4 +128,7 @@ pub struct Map {
     pub grid: Grid,
     /// Exact obstacle geometry, for polygon inputs only.
     pub polygons: Option<PolygonMap>,
+    /// FNV-1a 64 hash of the source file's bytes plus the reader options,
+    /// so that a stale `.mtr` can be detected.
+    pub source_hash: u64,
 }
