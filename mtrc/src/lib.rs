@@ -4,5 +4,9 @@
 //! (distance transform → approximate medial axis → per-edge MTRs → pruning)
 //! into a [`model::Compiled`] → [`mtrfile`] writes `.mtr` bytes. [`render`]
 //! draws any stage.
+pub mod error;
+pub mod fsutil;
 pub mod map;
 pub mod model;
+pub mod raster;
+pub mod read;

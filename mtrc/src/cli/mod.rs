@@ -1,18 +1,42 @@
 //! Command-line parsing and dispatch. Exit status: 0 success, 2 bad input or
 //! usage, 1 internal failure.
+//!
+//! Conventions (after Cargo and ripgrep): results go to files or stdout;
+//! progress bars, notes and the one-line summary go to stderr; `--quiet`
+//! silences everything but errors; errors print as `error: <what>` with the
+//! file, line and column first. Helpers every subcommand uses:
+//! [`progress`] (a bar hidden when quiet or when stderr is not a terminal),
+//! [`Ui::note`], [`Ui::summary`], [`bad_input`] (marks an error as exit
+//! status 2) and [`write_output`] (atomic write, see [`mtrc::fsutil`]).
 use clap::{Parser, Subcommand};
+use std::io::IsTerminal;
 
+pub mod bench;
 pub mod compile;
+pub mod demo;
+pub mod experiment;
 pub mod inspect;
 pub mod render;
-pub mod bench;
-pub mod experiment;
 pub mod replay;
-pub mod demo;
 
 /// The MTR compiler: monotonic tracking regions for group-following cameras.
 #[derive(Parser, Debug)]
-#[command(name = "mtrc", version, about, long_about = None)]
+#[command(
+    name = "mtrc",
+    version,
+    about,
+    long_about = None,
+    after_help = "\
+Examples:
+  mtrc compile maps/bars.geojson -o bars.mtr     compile a bundled map
+  mtrc inspect bars.mtr                          summarize a compiled map
+  mtrc render maps/bars.geojson -o bars.png      draw the map and its grid
+  mtrc render bars.mtr --layer mtr --mtr 3 -o mtr3.svg
+
+Map formats: Moving AI .map, PNG, PGM/PPM/PBM, GeoJSON, Polyanya and acd2d
+.poly, earcut .json, Wavefront .obj (see `mtrc render --help`).
+Exit status: 0 success, 2 bad input or usage, 1 internal failure."
+)]
 pub struct Cli {
     /// Print nothing but errors.
     #[arg(long, short, global = true)]
@@ -42,11 +66,77 @@ pub enum Command {
     Demo(demo::Args),
 }
 
+#[allow(dead_code)] // shared helper; used as the subcommands land
 /// Output settings shared by every subcommand.
 #[derive(Clone, Copy, Debug)]
 pub struct Ui {
+    /// `--quiet`: print nothing but errors.
     pub quiet: bool,
+    /// `--verbose`: print details (phase timings, notes).
     pub verbose: bool,
+}
+
+#[allow(dead_code)] // shared helper; used as the subcommands land
+impl Ui {
+    /// Prints a detail line to stderr, only with `--verbose`.
+    pub fn note(&self, msg: impl core::fmt::Display) {
+        if self.verbose && !self.quiet {
+            eprintln!("note: {msg}");
+        }
+    }
+    /// Prints the closing summary line to stderr, unless `--quiet`.
+    pub fn summary(&self, msg: impl core::fmt::Display) {
+        if !self.quiet {
+            eprintln!("{msg}");
+        }
+    }
+}
+
+#[allow(dead_code)] // shared helper; used as the subcommands land
+/// A progress bar of `len` steps labelled `msg`, drawn on stderr; hidden when
+/// `--quiet` or when stderr is not a terminal (so logs and tests stay clean).
+/// Call `.inc(n)` / `.set_position(n)`, then `.finish_and_clear()`.
+pub fn progress(ui: Ui, len: u64, msg: &str) -> indicatif::ProgressBar {
+    if ui.quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    let style = indicatif::ProgressStyle::with_template(
+        "{msg:>12.cyan.bold} [{bar:30}] {pos}/{len} ({elapsed})",
+    )
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+    .progress_chars("=> ");
+    bar.set_style(style);
+    bar.set_message(msg.to_string());
+    bar
+}
+
+#[allow(dead_code)] // shared helper; used as the subcommands land
+/// Marks an error as bad input (exit status 2). The marker is not printed.
+/// Use as `read_map(p, &o).map_err(bad_input)?`.
+pub fn bad_input(e: impl Into<anyhow::Error>) -> anyhow::Error {
+    e.into().context(BadInput)
+}
+
+#[allow(dead_code)] // shared helper; used as the subcommands land
+/// Writes an output file atomically; a failure names the file.
+pub fn write_output(path: &std::path::Path, bytes: &[u8]) -> anyhow::Result<()> {
+    mtrc::fsutil::write_atomic(path, bytes)
+        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
+}
+
+/// The message of an error chain without the [`BadInput`] marker and
+/// without repeating a cause that the previous message already ends with.
+pub fn error_message(e: &anyhow::Error) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for c in e.chain().filter(|c| !c.is::<BadInput>()) {
+        let m = c.to_string();
+        if parts.last().is_some_and(|p| p.ends_with(&m)) {
+            continue;
+        }
+        parts.push(m);
+    }
+    parts.join(": ")
 }
 
 pub fn main() -> i32 {
@@ -58,7 +148,10 @@ pub fn main() -> i32 {
             return code;
         }
     };
-    let ui = Ui { quiet: cli.quiet, verbose: cli.verbose };
+    let ui = Ui {
+        quiet: cli.quiet,
+        verbose: cli.verbose,
+    };
     let r = match cli.command {
         Command::Compile(a) => compile::run(a, ui),
         Command::Inspect(a) => inspect::run(a, ui),
@@ -71,7 +164,7 @@ pub fn main() -> i32 {
     match r {
         Ok(()) => 0,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", error_message(&e));
             exit_code(&e)
         }
     }
@@ -81,14 +174,18 @@ pub fn main() -> i32 {
 #[derive(Debug)]
 pub struct BadInput;
 
-impl std::fmt::Display for BadInput {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl core::fmt::Display for BadInput {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.write_str("bad input")
     }
 }
-impl std::error::Error for BadInput {}
+impl core::error::Error for BadInput {}
 
 /// 2 when the error chain says bad input, else 1.
 pub fn exit_code(e: &anyhow::Error) -> i32 {
-    if e.chain().any(|c| c.is::<BadInput>()) { 2 } else { 1 }
+    if e.chain().any(|c| c.is::<BadInput>()) {
+        2
+    } else {
+        1
+    }
 }

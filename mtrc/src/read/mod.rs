@@ -1,0 +1,332 @@
+//! Map readers: a file's bytes in, one [`Map`] out.
+//!
+//! Formats (chosen by extension, or forced with [`ReadOptions::format`]):
+//!
+//! | extension | format | grid | polygons |
+//! |---|---|---|---|
+//! | `.map` | Moving AI octile grid ([`movingai`]) | one cell per character | no |
+//! | `.png` | PNG bitmap ([`bitmap`]) | one cell per pixel | no |
+//! | `.pgm` `.ppm` `.pbm` `.pnm` | Netpbm P1–P6 ([`pnm`]) | one cell per pixel | no |
+//! | `.geojson`, `.json` with an object | GeoJSON ([`geojson`]) | rasterized | yes |
+//! | `.json` with an array | earcut ring arrays ([`earcut`]) | rasterized | yes |
+//! | `.poly` starting with `poly` | Polyanya polygon map ([`poly`]) | rasterized | yes |
+//! | `.poly` starting with a number | jmlien/acd2d chains ([`poly`]) | rasterized | yes |
+//! | `.obj` | Wavefront OBJ, footprint on the x–z plane ([`obj`]) | rasterized | no |
+//!
+//! Anything else (including Polyanya `.mesh` navmeshes) is an
+//! [`ReadError::Unsupported`] error. Grid and bitmap files put row 0 at the
+//! first text row / top image row (world `y` down the picture), with the
+//! origin at (0, 0) and `cell_size` world units per cell (default 1).
+//! Polygon maps are rasterized by [`crate::raster`].
+//!
+//! Invariants: no reader panics on any input; no grid above [`MAX_CELLS`]
+//! cells is ever allocated (the size is checked from the header or the
+//! bounding box first); [`Map::source_hash`] is FNV-1a 64 of the file's bytes
+//! followed by the options that change the result.
+use crate::error::ReadError;
+use crate::map::Map;
+use std::path::Path;
+
+pub mod bitmap;
+pub mod earcut;
+pub mod geojson;
+pub mod movingai;
+pub mod obj;
+pub mod pnm;
+pub mod poly;
+pub(crate) mod text;
+
+/// The largest grid any reader builds: 2^26 cells (64 Mi cells, a
+/// 8192×8192 map; 64 MiB of `bool`). Larger requests fail before allocating.
+pub const MAX_CELLS: u64 = 1 << 26;
+
+/// A map file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// Moving AI `.map` (`type octile`).
+    MovingAi,
+    /// PNG bitmap.
+    Png,
+    /// Netpbm bitmap, P1–P6 (`.pbm`, `.pgm`, `.ppm`, `.pnm`).
+    Pnm,
+    /// GeoJSON Polygon / MultiPolygon features.
+    GeoJson,
+    /// earcut test fixture: `[[[x, y], ...], ...]`, ring 0 the outer boundary, the rest holes.
+    EarcutJson,
+    /// Polyanya `.poly`: `poly`, `1`, N, then N lines `k x1 y1 … xk yk`.
+    Poly,
+    /// jmlien/acd2d `.poly`: chain count, then per chain `k out|in`, k `x y` lines, an order line.
+    Acd2dPoly,
+    /// Wavefront `.obj` of extruded obstacles (y up); footprint on x–z.
+    Obj,
+}
+
+impl Format {
+    /// Short lowercase name, as accepted by `--format`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::MovingAi => "movingai",
+            Format::Png => "png",
+            Format::Pnm => "pnm",
+            Format::GeoJson => "geojson",
+            Format::EarcutJson => "earcut",
+            Format::Poly => "poly",
+            Format::Acd2dPoly => "acd2d",
+            Format::Obj => "obj",
+        }
+    }
+    /// Every format, in a fixed order.
+    pub const ALL: [Format; 8] = [
+        Format::MovingAi,
+        Format::Png,
+        Format::Pnm,
+        Format::GeoJson,
+        Format::EarcutJson,
+        Format::Poly,
+        Format::Acd2dPoly,
+        Format::Obj,
+    ];
+    /// Parses a [`Format::name`].
+    pub fn from_name(s: &str) -> Option<Format> {
+        Format::ALL.into_iter().find(|f| f.name() == s)
+    }
+    /// `true` for formats whose map carries exact polygons.
+    pub fn is_polygonal(self) -> bool {
+        matches!(
+            self,
+            Format::GeoJson | Format::EarcutJson | Format::Poly | Format::Acd2dPoly
+        )
+    }
+}
+
+impl core::fmt::Display for Format {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// How to read a map.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReadOptions {
+    /// Side of one grid cell. `None` = 1. For grid and bitmap files this is
+    /// the world size of one character / pixel; for polygon files the
+    /// rasterization step. [Unit: world units]
+    pub cell_size: Option<f64>,
+    /// Bitmaps: grey level (0–255, after converting colour to luma) that
+    /// separates obstacle from free. Default 128.
+    pub threshold: u8,
+    /// Bitmaps: `true` (default) = pixels darker than `threshold` are
+    /// obstacles; `false` = pixels at or above `threshold` are obstacles.
+    pub obstacle_dark: bool,
+    /// Force a format instead of guessing from the extension.
+    pub format: Option<Format>,
+}
+
+impl Default for ReadOptions {
+    fn default() -> Self {
+        ReadOptions {
+            cell_size: None,
+            threshold: 128,
+            obstacle_dark: true,
+            format: None,
+        }
+    }
+}
+
+impl ReadOptions {
+    /// The cell size in effect (default 1).
+    pub fn cell_size(&self) -> f64 {
+        self.cell_size.unwrap_or(1.0)
+    }
+}
+
+/// FNV-1a 64-bit hash state.
+#[derive(Clone, Copy, Debug)]
+pub struct Fnv1a(pub u64);
+
+impl Default for Fnv1a {
+    fn default() -> Self {
+        Fnv1a(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Fnv1a {
+    /// Feeds bytes.
+    pub fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 ^= b as u64;
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+}
+
+/// FNV-1a 64 of `bytes`.
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h = Fnv1a::default();
+    h.write(bytes);
+    h.0
+}
+
+/// The hash stored in [`Map::source_hash`]: FNV-1a 64 over the file bytes,
+/// then the format name, the cell size (f64 little-endian bits), threshold
+/// and obstacle side.
+pub fn source_hash(bytes: &[u8], format: Format, opts: &ReadOptions) -> u64 {
+    let mut h = Fnv1a::default();
+    h.write(bytes);
+    h.write(format.name().as_bytes());
+    h.write(&opts.cell_size().to_bits().to_le_bytes());
+    h.write(&[opts.threshold, opts.obstacle_dark as u8]);
+    h.0
+}
+
+/// Guesses the format from the extension and, for `.json` and `.poly`, the
+/// first non-blank byte / token.
+pub fn detect_format(name: &str, bytes: &[u8]) -> Result<Format, ReadError> {
+    let ext = Path::new(name)
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+        .unwrap_or_default();
+    let first = bytes.iter().copied().find(|b| !b.is_ascii_whitespace());
+    Ok(match ext.as_str() {
+        "map" => Format::MovingAi,
+        "png" => Format::Png,
+        "pgm" | "ppm" | "pbm" | "pnm" => Format::Pnm,
+        "geojson" => Format::GeoJson,
+        "json" => match first {
+            Some(b'[') => Format::EarcutJson,
+            _ => Format::GeoJson,
+        },
+        "poly" => match first {
+            Some(b'0'..=b'9') => Format::Acd2dPoly,
+            _ => Format::Poly,
+        },
+        "obj" => Format::Obj,
+        "mesh" => {
+            return Err(ReadError::Unsupported {
+                file: name.to_string(),
+                msg: "Polyanya .mesh navmeshes are not read; use the map's .poly or .map version"
+                    .into(),
+            });
+        }
+        _ => {
+            return Err(ReadError::Unsupported {
+                file: name.to_string(),
+                msg: format!(
+                    "cannot tell the format from the extension {:?}; expected one of .map .png .pgm .ppm .pbm .pnm .geojson .json .poly .obj (or pass --format)",
+                    ext
+                ),
+            });
+        }
+    })
+}
+
+/// Reads a map file. The map's name is the file stem; errors name the file
+/// as given in `path`.
+pub fn read_map(path: &Path, opts: &ReadOptions) -> Result<Map, ReadError> {
+    let shown = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| ReadError::Io {
+        file: shown.clone(),
+        source: e,
+    })?;
+    let format = match opts.format {
+        Some(f) => f,
+        None => detect_format(&shown, &bytes)?,
+    };
+    let mut map = read_map_bytes(&shown, &bytes, format, opts)?;
+    if let Some(stem) = path.file_stem().and_then(|s| s.to_str()) {
+        map.name = stem.to_string();
+    }
+    Ok(map)
+}
+
+/// Reads a map from bytes. `name` is used in errors and (its stem) as the
+/// map's name.
+pub fn read_map_bytes(
+    name: &str,
+    bytes: &[u8],
+    format: Format,
+    opts: &ReadOptions,
+) -> Result<Map, ReadError> {
+    let cs = opts.cell_size();
+    if !(cs.is_finite() && cs > 0.0) {
+        return Err(ReadError::inn(
+            name,
+            "options",
+            format!("expected a positive finite cell size, found {cs}"),
+        ));
+    }
+    let (grid, polygons) = match format {
+        Format::MovingAi => (movingai::parse(name, bytes, cs)?, None),
+        Format::Png => (bitmap::parse_png(name, bytes, opts)?, None),
+        Format::Pnm => (pnm::parse(name, bytes, opts)?, None),
+        Format::GeoJson => with_raster(name, geojson::parse(name, bytes)?, cs)?,
+        Format::EarcutJson => with_raster(name, earcut::parse(name, bytes)?, cs)?,
+        Format::Poly => with_raster(name, poly::parse_polyanya(name, bytes)?, cs)?,
+        Format::Acd2dPoly => with_raster(name, poly::parse_acd2d(name, bytes)?, cs)?,
+        Format::Obj => (obj::parse(name, bytes, cs)?, None),
+    };
+    let stem = Path::new(name)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or(name)
+        .to_string();
+    Ok(Map {
+        name: stem,
+        grid,
+        polygons,
+        source_hash: source_hash(bytes, format, opts),
+    })
+}
+
+fn with_raster(
+    name: &str,
+    pm: crate::map::PolygonMap,
+    cs: f64,
+) -> Result<(crate::map::Grid, Option<crate::map::PolygonMap>), ReadError> {
+    let grid = crate::raster::rasterize(name, &pm, cs)?;
+    Ok((grid, Some(pm)))
+}
+
+/// Fails with [`ReadError::TooLarge`] when `width·height` exceeds [`MAX_CELLS`]
+/// or either side is 0.
+/// With `pos`, the error is a [`ReadError::At`] at that line and column.
+pub(crate) fn check_size(
+    name: &str,
+    what: &str,
+    width: u64,
+    height: u64,
+    hint: crate::error::Hint,
+    pos: Option<(u32, u32)>,
+) -> Result<(), ReadError> {
+    let cells = width as u128 * height as u128;
+    if cells > MAX_CELLS as u128 || width > u32::MAX as u64 || height > u32::MAX as u64 {
+        if let Some((line, col)) = pos {
+            return Err(ReadError::at(
+                name,
+                line,
+                col,
+                format!(
+                    "map too large: {what} gives {width}x{height} = {cells} cells; expected at most {MAX_CELLS} cells{hint}"
+                ),
+            ));
+        }
+        return Err(ReadError::TooLarge {
+            file: name.to_string(),
+            what: what.to_string(),
+            width,
+            height,
+            cells,
+            limit: MAX_CELLS,
+            hint,
+        });
+    }
+    if width == 0 || height == 0 {
+        let msg = format!("expected a map of at least 1x1 cells, found {width}x{height}");
+        if let Some((line, col)) = pos {
+            return Err(ReadError::at(name, line, col, msg));
+        }
+        return Err(ReadError::inn(name, what, msg));
+    }
+    Ok(())
+}

@@ -1,0 +1,65 @@
+//! Every file of a supported format in the shared external map set reads
+//! without error, and the `.mesh` files give a clear "unsupported" error.
+//! Runs only where `../shared/maps/external` (or `$MTR_EXTERNAL_MAPS`) exists;
+//! the project's own copies in `maps/external/` are checked by
+//! `readers_bundled.rs` unconditionally.
+use mtrc::read::{ReadOptions, read_map};
+use std::path::PathBuf;
+
+fn external_dir() -> Option<PathBuf> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let candidates = [
+        std::env::var_os("MTR_EXTERNAL_MAPS").map(PathBuf::from),
+        Some(root.join("../shared/maps/external")),
+        Some(root.join("../../shared/maps/external")),
+        Some(PathBuf::from("/work/shared/maps/external")),
+    ];
+    candidates.into_iter().flatten().find(|p| p.is_dir())
+}
+
+#[test]
+fn every_external_map_reads() {
+    let Some(dir) = external_dir() else {
+        eprintln!("no shared external maps here; skipping");
+        return;
+    };
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flat_map(|d| std::fs::read_dir(d.unwrap().path()).into_iter().flatten())
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .collect();
+    files.sort();
+    let mut read = 0;
+    for f in &files {
+        let ext = f.extension().and_then(|e| e.to_str()).unwrap_or("");
+        let mut r = read_map(f, &ReadOptions::default());
+        if let Err(mtrc::error::ReadError::TooLarge { .. }) = r {
+            // random-300.poly spans 100000 units: read it at a coarser cell size.
+            r = read_map(
+                f,
+                &ReadOptions {
+                    cell_size: Some(100.0),
+                    ..Default::default()
+                },
+            );
+        }
+        match ext {
+            "mesh" => {
+                let e = r.expect_err("mesh is unsupported").to_string();
+                assert!(e.contains("unsupported format"), "{e}");
+            }
+            _ => {
+                let m = r.unwrap_or_else(|e| panic!("{e}"));
+                assert!(m.grid.free_count() > 0, "{}: no free cell", f.display());
+                assert!(
+                    m.grid.free_count() < m.grid.len(),
+                    "{}: no blocked cell",
+                    f.display()
+                );
+                read += 1;
+            }
+        }
+    }
+    assert!(read >= 30, "read only {read} files");
+}
