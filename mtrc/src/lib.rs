@@ -4,5 +4,7 @@
 //! (distance transform → approximate medial axis → per-edge MTRs → pruning)
 //! into a [`model::Compiled`] → [`mtrfile`] writes `.mtr` bytes. [`render`]
 //! draws any stage.
+pub mod distance;
 pub mod map;
+pub mod medial_axis;
 pub mod model;
