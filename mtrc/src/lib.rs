@@ -12,3 +12,4 @@ pub mod medial_axis;
 pub mod model;
 pub mod raster;
 pub mod read;
+pub mod render;
