@@ -6,3 +6,4 @@
 //! draws any stage.
 pub mod map;
 pub mod model;
+pub mod mtrfile;

@@ -30,7 +30,13 @@ pub struct Grid {
 impl Grid {
     /// A grid with every cell free.
     pub fn new_free(width: u32, height: u32, cell_size: f64, origin: Point) -> Grid {
-        Grid { width, height, cell_size, origin, blocked: vec![false; width as usize * height as usize] }
+        Grid {
+            width,
+            height,
+            cell_size,
+            origin,
+            blocked: vec![false; width as usize * height as usize],
+        }
     }
     /// Number of cells. [Unit: cells]
     pub fn len(&self) -> usize {
@@ -46,7 +52,10 @@ impl Grid {
     }
     /// `(c, r)` of a cell index.
     pub fn coords(&self, i: usize) -> (u32, u32) {
-        ((i % self.width as usize) as u32, (i / self.width as usize) as u32)
+        (
+            (i % self.width as usize) as u32,
+            (i / self.width as usize) as u32,
+        )
     }
     /// Is cell `(c, r)` blocked? Cells outside the grid count as blocked.
     pub fn is_blocked(&self, c: i64, r: i64) -> bool {

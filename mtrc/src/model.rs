@@ -86,7 +86,10 @@ pub struct CompileParams {
 
 impl Default for CompileParams {
     fn default() -> Self {
-        CompileParams { lambda: 2.0, threads: None }
+        CompileParams {
+            lambda: 2.0,
+            threads: None,
+        }
     }
 }
 
@@ -116,7 +119,11 @@ pub struct CompileStats {
 impl CompileStats {
     /// Fraction of free cells covered, 0..=1 (1 when there are no free cells).
     pub fn coverage(&self) -> f64 {
-        if self.free_cells == 0 { 1.0 } else { self.covered_cells as f64 / self.free_cells as f64 }
+        if self.free_cells == 0 {
+            1.0
+        } else {
+            self.covered_cells as f64 / self.free_cells as f64
+        }
     }
 }
 

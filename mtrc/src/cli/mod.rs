@@ -2,13 +2,13 @@
 //! usage, 1 internal failure.
 use clap::{Parser, Subcommand};
 
+pub mod bench;
 pub mod compile;
+pub mod demo;
+pub mod experiment;
 pub mod inspect;
 pub mod render;
-pub mod bench;
-pub mod experiment;
 pub mod replay;
-pub mod demo;
 
 /// The MTR compiler: monotonic tracking regions for group-following cameras.
 #[derive(Parser, Debug)]
@@ -58,7 +58,10 @@ pub fn main() -> i32 {
             return code;
         }
     };
-    let ui = Ui { quiet: cli.quiet, verbose: cli.verbose };
+    let ui = Ui {
+        quiet: cli.quiet,
+        verbose: cli.verbose,
+    };
     let r = match cli.command {
         Command::Compile(a) => compile::run(a, ui),
         Command::Inspect(a) => inspect::run(a, ui),
@@ -90,5 +93,9 @@ impl std::error::Error for BadInput {}
 
 /// 2 when the error chain says bad input, else 1.
 pub fn exit_code(e: &anyhow::Error) -> i32 {
-    if e.chain().any(|c| c.is::<BadInput>()) { 2 } else { 1 }
+    if e.chain().any(|c| c.is::<BadInput>()) {
+        2
+    } else {
+        1
+    }
 }

@@ -1,0 +1,224 @@
+//! Layout constants and on-disk structs of the `.mtr` format, version 1.
+//!
+//! Every multi-byte field is little-endian and every struct has alignment 1
+//! (zerocopy's `little_endian` types), so a file can be read in place from
+//! any address (flash, `include_bytes!`, a `Vec<u8>`). The writer still
+//! starts every section at a multiple of 4 bytes from the file start.
+//! See `FORMAT.md` for the normative description.
+
+use zerocopy::little_endian::{F32, U32, U64};
+use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout, Unaligned};
+
+/// The 8-byte file signature: `"MTRFILE"` followed by `0x1A` (stops `type`
+/// on DOS-style consoles, catches text-mode transfers like PNG's signature).
+pub const MAGIC: [u8; 8] = *b"MTRFILE\x1a";
+/// Format version this crate reads and writes.
+pub const VERSION: u32 = 1;
+/// Endianness check: written little-endian, so the bytes are `04 03 02 01`.
+/// A reader that sees `01 02 03 04` has a big-endian writer's file.
+pub const ENDIAN_CHECK: u32 = 0x0102_0304;
+/// Byte offset of the first byte covered by [`Header::checksum`]: the CRC
+/// covers `bytes[CHECKSUM_START..file_len]` (everything after the field).
+pub const CHECKSUM_START: usize = 20;
+/// Size of [`Header`]. [Unit: bytes]
+pub const HEADER_LEN: usize = 96;
+/// Size of one [`SectionEntry`]. [Unit: bytes]
+pub const SECTION_ENTRY_LEN: usize = 12;
+/// Section start alignment. [Unit: bytes]
+pub const SECTION_ALIGN: usize = 4;
+/// Scale of a quantized interval end: `s = q / QUANT`.
+pub const QUANT: u32 = 65535;
+/// Largest grid side accepted. [Unit: cells] (keeps line-of-sight fixed-point
+/// arithmetic inside `i64`, see the runtime).
+pub const MAX_SIDE: u32 = 1 << 16;
+
+/// Header flag: entries store the MTR id as `u32` (8-byte entries) instead
+/// of `u16` (6-byte entries).
+pub const FLAG_WIDE_IDS: u32 = 1 << 0;
+/// Header flag: per-cell deltas are `u16` instead of `u8`.
+pub const FLAG_WIDE_DELTAS: u32 = 1 << 1;
+/// All flags defined in version 1; any other bit set is an error.
+pub const KNOWN_FLAGS: u32 = FLAG_WIDE_IDS | FLAG_WIDE_DELTAS;
+
+/// Section kinds, in the order they must appear in the section table and in
+/// the file.
+pub mod kind {
+    /// Occupancy bitmap, 1 bit per cell, 1 = blocked.
+    pub const OCCUPANCY: u32 = 1;
+    /// Per-block entry offsets, `u32` each.
+    pub const BLOCK_OFFSETS: u32 = 2;
+    /// Per-cell offset deltas inside the block, `u8` or `u16`.
+    pub const CELL_DELTAS: u32 = 3;
+    /// Interval entries `(mtr, s, t)`.
+    pub const ENTRIES: u32 = 4;
+    /// MTR table, [`super::MtrRecord`] each.
+    pub const MTRS: u32 = 5;
+    /// Supporting-path vertices, `(x, y)` as two `f32`.
+    pub const VERTICES: u32 = 6;
+    /// Cumulative arc length at each vertex, `f32`.
+    pub const CUM_LENGTHS: u32 = 7;
+    /// Overlap lists, `u32` MTR ids.
+    pub const OVERLAPS: u32 = 8;
+    /// The map name, UTF-8.
+    pub const NAME: u32 = 9;
+    /// Number of section kinds; every file has each exactly once.
+    pub const COUNT: u32 = 9;
+    /// A short name for messages.
+    pub const fn name(kind: u32) -> &'static str {
+        match kind {
+            OCCUPANCY => "occupancy",
+            BLOCK_OFFSETS => "block offsets",
+            CELL_DELTAS => "cell deltas",
+            ENTRIES => "entries",
+            MTRS => "mtr table",
+            VERTICES => "vertices",
+            CUM_LENGTHS => "cumulative lengths",
+            OVERLAPS => "overlaps",
+            NAME => "name",
+            _ => "unknown",
+        }
+    }
+}
+
+/// The fixed file header at offset 0, [`HEADER_LEN`] bytes.
+#[derive(FromBytes, IntoBytes, KnownLayout, Immutable, Unaligned, Clone, Copy, Debug)]
+#[repr(C)]
+pub struct Header {
+    /// [`MAGIC`]. Offset 0.
+    pub magic: [u8; 8],
+    /// [`VERSION`]. Offset 8.
+    pub version: U32,
+    /// [`ENDIAN_CHECK`]. Offset 12.
+    pub endian: U32,
+    /// CRC-32/ISO-HDLC of `bytes[20..file_len]`. Offset 16.
+    pub checksum: U32,
+    /// Total file length. [Unit: bytes] Offset 20.
+    pub file_len: U32,
+    /// Bit set of `FLAG_*`. Offset 24.
+    pub flags: U32,
+    /// Number of section-table entries, = [`kind::COUNT`]. Offset 28.
+    pub section_count: U32,
+    /// 64-bit hash of the source map (FNV-1a of its bytes and reader
+    /// options, `Compiled.source_hash`). Offset 32.
+    pub source_hash: U64,
+    /// 64-bit FNV-1a hash of the compiler parameters. Offset 40.
+    pub params_hash: U64,
+    /// Grid columns `W`, 1..=[`MAX_SIDE`]. [Unit: cells] Offset 48.
+    pub width: U32,
+    /// Grid rows `H`, 1..=[`MAX_SIDE`]. [Unit: cells] Offset 52.
+    pub height: U32,
+    /// Side of a square cell, finite, > 0. [Unit: world units] Offset 56.
+    pub cell_size: F32,
+    /// World x of the outer corner of cell (0, 0). [Unit: world units] Offset 60.
+    pub origin_x: F32,
+    /// World y of the outer corner of cell (0, 0). [Unit: world units] Offset 64.
+    pub origin_y: F32,
+    /// Number of MTRs `M`. Offset 68.
+    pub mtr_count: U32,
+    /// Number of interval entries `E` over all cells. Offset 72.
+    pub entry_count: U32,
+    /// Number of path vertices `V` over all MTRs. Offset 76.
+    pub vertex_count: U32,
+    /// Number of overlap-list items `O` over all MTRs. Offset 80.
+    pub overlap_count: U32,
+    /// log2 of cells per offset block `B`, 0..=8. Offset 84.
+    pub block_shift: U32,
+    /// Zero. Offset 88.
+    pub reserved: [U32; 2],
+}
+
+/// One section-table entry, [`SECTION_ENTRY_LEN`] bytes.
+#[derive(FromBytes, IntoBytes, KnownLayout, Immutable, Unaligned, Clone, Copy, Debug)]
+#[repr(C)]
+pub struct SectionEntry {
+    /// One of [`kind`].
+    pub kind: U32,
+    /// Offset from the file start, a multiple of [`SECTION_ALIGN`]. [Unit: bytes]
+    pub offset: U32,
+    /// Length. [Unit: bytes]
+    pub length: U32,
+}
+
+/// One MTR-table record, 24 bytes.
+#[derive(FromBytes, IntoBytes, KnownLayout, Immutable, Unaligned, Clone, Copy, Debug)]
+#[repr(C)]
+pub struct MtrRecord {
+    /// |π|, equal to the last cumulative length of its path. [Unit: world units]
+    pub length: F32,
+    /// Medial-axis edge the MTR was built on (informational).
+    pub edge: U32,
+    /// First vertex in [`kind::VERTICES`] / [`kind::CUM_LENGTHS`].
+    pub path_start: U32,
+    /// Number of path vertices, ≥ 1.
+    pub path_count: U32,
+    /// First item in [`kind::OVERLAPS`].
+    pub overlap_start: U32,
+    /// Number of MTRs sharing a cell with this one.
+    pub overlap_count: U32,
+}
+
+/// Size of an entry with `u16` ids. [Unit: bytes]
+pub const ENTRY_LEN_NARROW: usize = 6;
+/// Size of an entry with `u32` ids. [Unit: bytes]
+pub const ENTRY_LEN_WIDE: usize = 8;
+/// Size of [`MtrRecord`]. [Unit: bytes]
+pub const MTR_RECORD_LEN: usize = 24;
+
+/// Quantizes an interval end `x ∈ [0, 1]` (fraction of |π|) to `u16`:
+/// `round(x · 65535)`, clamped; NaN maps to 0. Round-to-nearest is monotone,
+/// so `s ≤ t` stays `s ≤ t`. Error ≤ 1/131070 of |π|.
+#[inline]
+pub fn quantize(x: f64) -> u16 {
+    let v = x * f64::from(QUANT);
+    if v.is_nan() || v <= 0.0 {
+        0
+    } else if v >= f64::from(QUANT) {
+        u16::MAX
+    } else {
+        // 0 < v < 65535, and `v + 0.5` rounds half up; the cast cannot
+        // truncate outside u16.
+        #[allow(clippy::arithmetic_side_effects)]
+        let r = v + 0.5;
+        r as u16
+    }
+}
+
+/// The fraction of |π| a quantized end stands for: `q / 65535`.
+#[inline]
+pub fn dequantize(q: u16) -> f32 {
+    f32::from(q) / 65535.0
+}
+
+const _: () = assert!(core::mem::size_of::<Header>() == HEADER_LEN);
+const _: () = assert!(core::mem::size_of::<SectionEntry>() == SECTION_ENTRY_LEN);
+const _: () = assert!(core::mem::size_of::<MtrRecord>() == MTR_RECORD_LEN);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn quantize_round_trip_error() {
+        for i in 0..=10_000 {
+            let x = i as f64 / 10_000.0;
+            let q = quantize(x);
+            assert!(
+                (f64::from(dequantize(q)) - x).abs() <= 0.5 / 65535.0 + 1e-7,
+                "{x}"
+            );
+        }
+        assert_eq!(quantize(f64::NAN), 0);
+        assert_eq!(quantize(-1.0), 0);
+        assert_eq!(quantize(2.0), 65535);
+        assert_eq!(quantize(1.0), 65535);
+        assert_eq!(quantize(0.0), 0);
+    }
+    #[test]
+    fn quantize_monotone() {
+        let mut prev = 0;
+        for i in 0..=100_000 {
+            let q = quantize(i as f64 / 100_000.0);
+            assert!(q >= prev);
+            prev = q;
+        }
+    }
+}

@@ -1,0 +1,837 @@
+//! The read side: [`MtrFile::parse`] validates a whole `.mtr` file in one
+//! pass and returns a borrowed view; after that every accessor is
+//! infallible, allocation-free and O(1) (out-of-range arguments give a
+//! documented neutral value instead of a panic).
+//!
+//! Validation order (each step may rely on the previous ones): header
+//! length → magic → version → endianness marker → file length → CRC-32 →
+//! flags and reserved fields → header values → section table (count, kinds
+//! in order, canonical offsets, lengths from the counts, zero padding) →
+//! occupancy padding bits → block offsets and cell deltas (monotone CSR) →
+//! every cell's entries (blocked cells empty, ids in range and strictly
+//! increasing, `s ≤ t`) → MTR table (contiguous path and overlap ranges) →
+//! paths (finite vertices, cumulative lengths start at 0, non-decreasing,
+//! consistent with the vertex distances and with the MTR length) → overlap
+//! lists (in range, no self, strictly increasing, symmetric) → name UTF-8.
+
+use crate::error::{Check, LoadError};
+use crate::layout::*;
+use zerocopy::FromBytes;
+use zerocopy::little_endian::{F32, U32};
+
+/// One interval entry as stored: MTR id and quantized ends (`q / 65535`
+/// of |π|).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Entry {
+    /// MTR id, `< mtr_count`.
+    pub mtr: u32,
+    /// Quantized start of the interval.
+    pub s: u16,
+    /// Quantized end, `s <= t`.
+    pub t: u16,
+}
+
+/// One MTR-table record, decoded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MtrRecordView {
+    /// |π|. [Unit: world units]
+    pub length: f32,
+    /// Medial-axis edge id (informational).
+    pub edge: u32,
+    /// First vertex index.
+    pub path_start: u32,
+    /// Vertex count, ≥ 1.
+    pub path_count: u32,
+    /// First overlap item.
+    pub overlap_start: u32,
+    /// Overlap item count.
+    pub overlap_count: u32,
+}
+
+/// A validated `.mtr` file borrowed from its bytes.
+#[derive(Clone, Copy, Debug)]
+pub struct MtrFile<'a> {
+    bytes: &'a [u8],
+    width: u32,
+    height: u32,
+    cells: u32,
+    cell_size: f32,
+    origin: [f32; 2],
+    flags: u32,
+    block_shift: u32,
+    source_hash: u64,
+    params_hash: u64,
+    mtr_count: u32,
+    entry_count: u32,
+    vertex_count: u32,
+    overlap_count: u32,
+    occupancy: &'a [u8],
+    blocks: &'a [U32],
+    deltas: &'a [u8],
+    entries: &'a [u8],
+    mtrs: &'a [MtrRecord],
+    vertices: &'a [[F32; 2]],
+    cum: &'a [F32],
+    overlaps: &'a [U32],
+    name: &'a str,
+    sections: [(u32, u32); kind::COUNT as usize],
+}
+
+type R<T> = Result<T, LoadError>;
+
+#[inline]
+fn err<T>(check: Check, field: &'static str, offset: usize) -> R<T> {
+    Err(LoadError::new(
+        check,
+        field,
+        u32::try_from(offset).unwrap_or(u32::MAX),
+    ))
+}
+
+#[inline]
+fn mul(a: usize, b: usize, field: &'static str, at: usize) -> R<usize> {
+    match a.checked_mul(b) {
+        Some(v) => Ok(v),
+        None => err(Check::Overflow, field, at),
+    }
+}
+
+#[inline]
+fn add(a: usize, b: usize, field: &'static str, at: usize) -> R<usize> {
+    match a.checked_add(b) {
+        Some(v) => Ok(v),
+        None => err(Check::Overflow, field, at),
+    }
+}
+
+#[inline]
+fn align4(x: usize) -> Option<usize> {
+    Some(x.checked_add(SECTION_ALIGN - 1)? & !(SECTION_ALIGN - 1))
+}
+
+#[inline]
+fn us(x: u32) -> usize {
+    // usize is at least 32 bits on every supported target (see below).
+    x as usize
+}
+
+#[cfg(not(any(target_pointer_width = "32", target_pointer_width = "64")))]
+compile_error!("mtr-format needs a 32- or 64-bit target");
+
+impl<'a> MtrFile<'a> {
+    /// Validates `bytes` completely and returns the view.
+    ///
+    /// # Errors
+    /// The first failed check, with the field and byte offset.
+    ///
+    /// # Panics
+    /// Never, for any input.
+    pub fn parse(bytes: &'a [u8]) -> Result<Self, LoadError> {
+        Self::parse_inner(bytes, true)
+    }
+
+    /// Like [`parse`](Self::parse) but without comparing the CRC-32 (every
+    /// structural check still runs, so the view is just as safe to use).
+    /// For fuzzing deeper than the checksum and for repair tools.
+    ///
+    /// # Errors
+    /// The first failed check.
+    pub fn parse_ignoring_checksum(bytes: &'a [u8]) -> Result<Self, LoadError> {
+        Self::parse_inner(bytes, false)
+    }
+
+    // Arithmetic here is on offsets and counts that the section-length
+    // checks have already bounded by `bytes.len()` (≤ isize::MAX), so it
+    // cannot overflow; it is allowed here rather than spelled with
+    // checked_* at every error-offset computation.
+    #[allow(clippy::arithmetic_side_effects)]
+    fn parse_inner(bytes: &'a [u8], verify_crc: bool) -> R<Self> {
+        let (h, rest) = match Header::ref_from_prefix(bytes) {
+            Ok(x) => x,
+            Err(_) => return err(Check::Truncated, "header", bytes.len()),
+        };
+        if h.magic != MAGIC {
+            return err(Check::Magic, "header.magic", 0);
+        }
+        if h.version.get() != VERSION {
+            return err(Check::Version, "header.version", 8);
+        }
+        if h.endian.get() != ENDIAN_CHECK {
+            return err(Check::Endianness, "header.endian", 12);
+        }
+        if us(h.file_len.get()) != bytes.len() {
+            return err(Check::FileLength, "header.file_len", 20);
+        }
+        if verify_crc {
+            let payload = bytes.get(CHECKSUM_START..).unwrap_or(&[]);
+            if crate::crc32::crc32(payload) != h.checksum.get() {
+                return err(Check::Checksum, "header.checksum", 16);
+            }
+        }
+        let flags = h.flags.get();
+        if flags & !KNOWN_FLAGS != 0 {
+            return err(Check::Flags, "header.flags", 24);
+        }
+        if h.reserved.iter().any(|r| r.get() != 0) {
+            return err(Check::Flags, "header.reserved", 88);
+        }
+        let width = h.width.get();
+        let height = h.height.get();
+        if width == 0 || width > MAX_SIDE {
+            return err(Check::HeaderValue, "header.width", 48);
+        }
+        if height == 0 || height > MAX_SIDE {
+            return err(Check::HeaderValue, "header.height", 52);
+        }
+        let cells = match width.checked_mul(height) {
+            Some(c) => c,
+            None => return err(Check::Overflow, "header.width*height", 48),
+        };
+        let cell_size = h.cell_size.get();
+        if !(cell_size.is_finite() && cell_size > 0.0) {
+            return err(Check::Float, "header.cell_size", 56);
+        }
+        let origin = [h.origin_x.get(), h.origin_y.get()];
+        if !origin[0].is_finite() {
+            return err(Check::Float, "header.origin_x", 60);
+        }
+        if !origin[1].is_finite() {
+            return err(Check::Float, "header.origin_y", 64);
+        }
+        let block_shift = h.block_shift.get();
+        if block_shift > 8 {
+            return err(Check::HeaderValue, "header.block_shift", 84);
+        }
+        let mtr_count = h.mtr_count.get();
+        let entry_count = h.entry_count.get();
+        let vertex_count = h.vertex_count.get();
+        let overlap_count = h.overlap_count.get();
+        if flags & FLAG_WIDE_IDS == 0 && mtr_count > 65536 {
+            return err(Check::HeaderValue, "header.mtr_count (narrow ids)", 68);
+        }
+
+        // Section table.
+        if h.section_count.get() != kind::COUNT {
+            return err(Check::SectionTable, "header.section_count", 28);
+        }
+        let table_len = SECTION_ENTRY_LEN * kind::COUNT as usize;
+        let table = match <[SectionEntry]>::ref_from_prefix_with_elems(rest, kind::COUNT as usize) {
+            Ok((t, _)) => t,
+            Err(_) => return err(Check::Truncated, "section table", HEADER_LEN),
+        };
+        let n = us(cells);
+        let nblocks = n.div_ceil(1usize << block_shift);
+        let dw = if flags & FLAG_WIDE_DELTAS != 0 { 2 } else { 1 };
+        let ew = if flags & FLAG_WIDE_IDS != 0 {
+            ENTRY_LEN_WIDE
+        } else {
+            ENTRY_LEN_NARROW
+        };
+        let mut sections = [(0u32, 0u32); kind::COUNT as usize];
+        let mut expected_off = match align4(HEADER_LEN + table_len) {
+            Some(v) => v,
+            None => return err(Check::Overflow, "section table", HEADER_LEN),
+        };
+        let mut prev_end = HEADER_LEN + table_len;
+        for (i, (e, slot)) in table.iter().zip(sections.iter_mut()).enumerate() {
+            let at = HEADER_LEN + i * SECTION_ENTRY_LEN;
+            let k = e.kind.get();
+            if us(k) != i + 1 {
+                return err(Check::SectionTable, "section.kind (order)", at);
+            }
+            let off = us(e.offset.get());
+            let len = us(e.length.get());
+            if off != expected_off {
+                return err(Check::SectionTable, "section.offset (canonical)", at + 4);
+            }
+            // Padding before this section must be zero.
+            match bytes.get(prev_end..off) {
+                Some(pad) if pad.iter().all(|b| *b == 0) => {}
+                _ => return err(Check::Consistency, "section padding", prev_end),
+            }
+            let want = match k {
+                kind::OCCUPANCY => n.div_ceil(8),
+                kind::BLOCK_OFFSETS => {
+                    mul(add(nblocks, 1, "block count", at)?, 4, "block offsets", at)?
+                }
+                kind::CELL_DELTAS => mul(n, dw, "cell deltas", at)?,
+                kind::ENTRIES => mul(us(entry_count), ew, "entries", at)?,
+                kind::MTRS => mul(us(mtr_count), MTR_RECORD_LEN, "mtr table", at)?,
+                kind::VERTICES => mul(us(vertex_count), 8, "vertices", at)?,
+                kind::CUM_LENGTHS => mul(us(vertex_count), 4, "cumulative lengths", at)?,
+                kind::OVERLAPS => mul(us(overlap_count), 4, "overlaps", at)?,
+                _ => len, // NAME: any length
+            };
+            if len != want {
+                return err(Check::SectionLength, kind::name(k), at + 8);
+            }
+            let end = add(off, len, "section end", at)?;
+            if end > bytes.len() {
+                return err(Check::Truncated, kind::name(k), off);
+            }
+            *slot = (e.offset.get(), e.length.get());
+            prev_end = end;
+            expected_off = match align4(end) {
+                Some(v) => v,
+                None => return err(Check::Overflow, "section end", at),
+            };
+        }
+        if expected_off != bytes.len() {
+            return err(Check::FileLength, "file end (after last section)", prev_end);
+        }
+        match bytes.get(prev_end..) {
+            Some(pad) if pad.iter().all(|b| *b == 0) => {}
+            _ => return err(Check::Consistency, "final padding", prev_end),
+        }
+        let sec = |k: u32| -> &'a [u8] {
+            let (o, l) = sections
+                .get(us(k).wrapping_sub(1))
+                .copied()
+                .unwrap_or((0, 0));
+            bytes.get(us(o)..us(o).saturating_add(us(l))).unwrap_or(&[])
+        };
+        let occupancy = sec(kind::OCCUPANCY);
+        let blocks = <[U32]>::ref_from_bytes(sec(kind::BLOCK_OFFSETS)).unwrap_or(&[]);
+        let deltas = sec(kind::CELL_DELTAS);
+        let entries = sec(kind::ENTRIES);
+        let mtrs = <[MtrRecord]>::ref_from_bytes(sec(kind::MTRS)).unwrap_or(&[]);
+        let vertices = <[[F32; 2]]>::ref_from_bytes(sec(kind::VERTICES)).unwrap_or(&[]);
+        let cum = <[F32]>::ref_from_bytes(sec(kind::CUM_LENGTHS)).unwrap_or(&[]);
+        let overlaps = <[U32]>::ref_from_bytes(sec(kind::OVERLAPS)).unwrap_or(&[]);
+        let name = match core::str::from_utf8(sec(kind::NAME)) {
+            Ok(s) => s,
+            Err(_) => return err(Check::Utf8, "name", us(sections.get(8).map_or(0, |s| s.0))),
+        };
+        let f = MtrFile {
+            bytes,
+            width,
+            height,
+            cells,
+            cell_size,
+            origin,
+            flags,
+            block_shift,
+            source_hash: h.source_hash.get(),
+            params_hash: h.params_hash.get(),
+            mtr_count,
+            entry_count,
+            vertex_count,
+            overlap_count,
+            occupancy,
+            blocks,
+            deltas,
+            entries,
+            mtrs,
+            vertices,
+            cum,
+            overlaps,
+            name,
+            sections,
+        };
+        f.validate_occupancy()?;
+        f.validate_cells()?;
+        f.validate_mtrs()?;
+        Ok(f)
+    }
+
+    fn sec_off(&self, k: u32) -> usize {
+        us(self.sections.get(us(k).wrapping_sub(1)).map_or(0, |s| s.0))
+    }
+
+    // Arithmetic here is on offsets and counts that the section-length
+    // checks have already bounded by `bytes.len()` (≤ isize::MAX), so it
+    // cannot overflow; it is allowed here rather than spelled with
+    // checked_* at every error-offset computation.
+    #[allow(clippy::arithmetic_side_effects)]
+    fn validate_occupancy(&self) -> R<()> {
+        let n = us(self.cells);
+        let rem = n % 8;
+        if rem != 0 {
+            let last = self.occupancy.last().copied().unwrap_or(0);
+            if last >> rem != 0 {
+                let at = self.sec_off(kind::OCCUPANCY) + self.occupancy.len().saturating_sub(1);
+                return err(Check::Consistency, "occupancy padding bits", at);
+            }
+        }
+        Ok(())
+    }
+
+    // Arithmetic here is on offsets and counts that the section-length
+    // checks have already bounded by `bytes.len()` (≤ isize::MAX), so it
+    // cannot overflow; it is allowed here rather than spelled with
+    // checked_* at every error-offset computation.
+    #[allow(clippy::arithmetic_side_effects)]
+    fn validate_cells(&self) -> R<()> {
+        let n = us(self.cells);
+        let b = 1usize << self.block_shift;
+        let blocks_at = self.sec_off(kind::BLOCK_OFFSETS);
+        let deltas_at = self.sec_off(kind::CELL_DELTAS);
+        let entries_at = self.sec_off(kind::ENTRIES);
+        let ew = self.entry_len();
+        if self.blocks.first().map(|v| v.get()) != Some(0) {
+            return err(Check::Order, "block offsets[0] != 0", blocks_at);
+        }
+        if self.blocks.last().map(|v| v.get()) != Some(self.entry_count) {
+            return err(
+                Check::Order,
+                "block offsets[last] != entry_count",
+                blocks_at + self.blocks.len().saturating_sub(1) * 4,
+            );
+        }
+        let mut cell = 0usize;
+        for (bi, pair) in self.blocks.windows(2).enumerate() {
+            let (base, next) = match pair {
+                [a, b] => (a.get(), b.get()),
+                _ => return err(Check::Truncated, "block offsets", blocks_at),
+            };
+            if base > next {
+                return err(
+                    Check::Order,
+                    "block offsets (monotone)",
+                    blocks_at + (bi + 1) * 4,
+                );
+            }
+            let end_cell = cell.saturating_add(b).min(n);
+            let mut prev_delta = 0u32;
+            let mut first = true;
+            while cell < end_cell {
+                let d = self.delta(cell);
+                if first && d != 0 {
+                    return err(
+                        Check::Order,
+                        "cell delta of a block's first cell != 0",
+                        deltas_at + cell * self.delta_len(),
+                    );
+                }
+                if d < prev_delta {
+                    return err(
+                        Check::Order,
+                        "cell deltas (monotone)",
+                        deltas_at + cell * self.delta_len(),
+                    );
+                }
+                let start = match base.checked_add(d) {
+                    Some(s) if s <= next => s,
+                    _ => {
+                        return err(
+                            Check::IndexRange,
+                            "cell delta beyond block end",
+                            deltas_at + cell * self.delta_len(),
+                        );
+                    }
+                };
+                first = false;
+                prev_delta = d;
+                // End of this cell's entries.
+                let end = if cell + 1 == end_cell {
+                    next
+                } else {
+                    match base.checked_add(self.delta(cell + 1)) {
+                        Some(e) if e <= next => e,
+                        _ => next, // reported when the next cell is checked
+                    }
+                };
+                if end > start {
+                    if self.is_blocked(u32::try_from(cell).unwrap_or(u32::MAX)) {
+                        return err(
+                            Check::Consistency,
+                            "blocked cell has entries",
+                            deltas_at + cell * self.delta_len(),
+                        );
+                    }
+                    let mut prev_mtr: Option<u32> = None;
+                    for i in start..end {
+                        let at = entries_at + us(i) * ew;
+                        let e = self.entry(i);
+                        if e.mtr >= self.mtr_count {
+                            return err(Check::IndexRange, "entry.mtr", at);
+                        }
+                        if prev_mtr.is_some_and(|p| e.mtr <= p) {
+                            return err(
+                                Check::Order,
+                                "entry.mtr (strictly increasing in a cell)",
+                                at,
+                            );
+                        }
+                        if e.s > e.t {
+                            return err(Check::Order, "entry s <= t", at);
+                        }
+                        prev_mtr = Some(e.mtr);
+                    }
+                }
+                cell += 1;
+            }
+        }
+        if cell != n {
+            return err(
+                Check::SectionLength,
+                "block offsets (cell coverage)",
+                blocks_at,
+            );
+        }
+        Ok(())
+    }
+
+    // Arithmetic here is on offsets and counts that the section-length
+    // checks have already bounded by `bytes.len()` (≤ isize::MAX), so it
+    // cannot overflow; it is allowed here rather than spelled with
+    // checked_* at every error-offset computation.
+    #[allow(clippy::arithmetic_side_effects)]
+    fn validate_mtrs(&self) -> R<()> {
+        let mtrs_at = self.sec_off(kind::MTRS);
+        let vert_at = self.sec_off(kind::VERTICES);
+        let cum_at = self.sec_off(kind::CUM_LENGTHS);
+        let ov_at = self.sec_off(kind::OVERLAPS);
+        let mut vnext = 0u32;
+        let mut onext = 0u32;
+        for (i, rec) in self.mtrs.iter().enumerate() {
+            let at = mtrs_at + i * MTR_RECORD_LEN;
+            let r = record(rec);
+            if r.path_start != vnext {
+                return err(Check::Order, "mtr.path_start (contiguous)", at + 8);
+            }
+            if r.path_count == 0 {
+                return err(Check::HeaderValue, "mtr.path_count (>= 1)", at + 12);
+            }
+            vnext = match vnext.checked_add(r.path_count) {
+                Some(v) if v <= self.vertex_count => v,
+                _ => return err(Check::IndexRange, "mtr.path_count", at + 12),
+            };
+            if r.overlap_start != onext {
+                return err(Check::Order, "mtr.overlap_start (contiguous)", at + 16);
+            }
+            onext = match onext.checked_add(r.overlap_count) {
+                Some(v) if v <= self.overlap_count => v,
+                _ => return err(Check::IndexRange, "mtr.overlap_count", at + 20),
+            };
+            if !(r.length.is_finite() && r.length >= 0.0) {
+                return err(Check::Float, "mtr.length", at);
+            }
+            // Path.
+            let tol = f64::from(r.length) + 1.0;
+            let mut prev: Option<([f32; 2], f32)> = None;
+            for v in r.path_start..vnext {
+                let p = self.vertex(v);
+                let c = self.cum(v);
+                if !(p[0].is_finite() && p[1].is_finite()) {
+                    return err(Check::Float, "vertex", vert_at + us(v) * 8);
+                }
+                if !c.is_finite() {
+                    return err(Check::Float, "cumulative length", cum_at + us(v) * 4);
+                }
+                match prev {
+                    None => {
+                        if c != 0.0 {
+                            return err(
+                                Check::PathLength,
+                                "cumulative length[0] != 0",
+                                cum_at + us(v) * 4,
+                            );
+                        }
+                    }
+                    Some((q, pc)) => {
+                        if c < pc {
+                            return err(
+                                Check::Order,
+                                "cumulative lengths (non-decreasing)",
+                                cum_at + us(v) * 4,
+                            );
+                        }
+                        let dx = f64::from(p[0]) - f64::from(q[0]);
+                        let dy = f64::from(p[1]) - f64::from(q[1]);
+                        let d2 = dx * dx + dy * dy;
+                        let dc = f64::from(c) - f64::from(pc);
+                        let mag = tol + f64::from(p[0].abs().max(p[1].abs()));
+                        let t = mag * PATH_TOLERANCE;
+                        let lo = dc - t;
+                        let hi = dc + t;
+                        if hi * hi < d2 || (lo > 0.0 && lo * lo > d2) {
+                            return err(
+                                Check::PathLength,
+                                "cumulative length step vs vertex distance",
+                                cum_at + us(v) * 4,
+                            );
+                        }
+                    }
+                }
+                prev = Some((p, c));
+            }
+            if prev.map(|(_, c)| c) != Some(r.length) {
+                return err(
+                    Check::PathLength,
+                    "mtr.length != last cumulative length",
+                    at,
+                );
+            }
+            // Overlaps.
+            let me = u32::try_from(i).unwrap_or(u32::MAX);
+            let mut prev_o: Option<u32> = None;
+            for k in r.overlap_start..onext {
+                let o = self.overlap(k);
+                let oat = ov_at + us(k) * 4;
+                if o >= self.mtr_count || o == me {
+                    return err(Check::IndexRange, "overlap id", oat);
+                }
+                if prev_o.is_some_and(|p| o <= p) {
+                    return err(Check::Order, "overlap ids (strictly increasing)", oat);
+                }
+                prev_o = Some(o);
+            }
+        }
+        if vnext != self.vertex_count {
+            return err(
+                Check::SectionLength,
+                "vertices not all used by mtrs",
+                vert_at,
+            );
+        }
+        if onext != self.overlap_count {
+            return err(Check::SectionLength, "overlaps not all used by mtrs", ov_at);
+        }
+        // Symmetry: j in overlaps(i) <=> i in overlaps(j). Each list is
+        // strictly increasing, so a binary search per item suffices.
+        for i in 0..self.mtr_count {
+            let r = self.mtr(i).unwrap_or(EMPTY_RECORD);
+            for k in r.overlap_start..r.overlap_start.saturating_add(r.overlap_count) {
+                let j = self.overlap(k);
+                let rj = self.mtr(j).unwrap_or(EMPTY_RECORD);
+                if self
+                    .overlap_list(rj)
+                    .binary_search_by(|x| x.get().cmp(&i))
+                    .is_err()
+                {
+                    return err(
+                        Check::Consistency,
+                        "overlaps not symmetric",
+                        ov_at + us(k) * 4,
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn overlap_list(&self, r: MtrRecordView) -> &'a [U32] {
+        self.overlaps
+            .get(us(r.overlap_start)..us(r.overlap_start).saturating_add(us(r.overlap_count)))
+            .unwrap_or(&[])
+    }
+
+    // ---- accessors (infallible after validation) ----
+
+    /// The whole file.
+    pub fn bytes(&self) -> &'a [u8] {
+        self.bytes
+    }
+    /// Grid columns. [Unit: cells]
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+    /// Grid rows. [Unit: cells]
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+    /// `width · height`. [Unit: cells]
+    pub fn cell_count(&self) -> u32 {
+        self.cells
+    }
+    /// Cell side. [Unit: world units]
+    pub fn cell_size(&self) -> f32 {
+        self.cell_size
+    }
+    /// World position of the outer corner of cell (0, 0). [Unit: world units]
+    pub fn origin(&self) -> [f32; 2] {
+        self.origin
+    }
+    /// Header flags.
+    pub fn flags(&self) -> u32 {
+        self.flags
+    }
+    /// log2 of cells per offset block.
+    pub fn block_shift(&self) -> u32 {
+        self.block_shift
+    }
+    /// Hash of the source map.
+    pub fn source_hash(&self) -> u64 {
+        self.source_hash
+    }
+    /// Hash of the compiler parameters.
+    pub fn params_hash(&self) -> u64 {
+        self.params_hash
+    }
+    /// Number of MTRs.
+    pub fn mtr_count(&self) -> u32 {
+        self.mtr_count
+    }
+    /// Number of interval entries over all cells.
+    pub fn entry_count(&self) -> u32 {
+        self.entry_count
+    }
+    /// Number of path vertices over all MTRs.
+    pub fn vertex_count(&self) -> u32 {
+        self.vertex_count
+    }
+    /// Number of overlap items over all MTRs.
+    pub fn overlap_count(&self) -> u32 {
+        self.overlap_count
+    }
+    /// The map name.
+    pub fn name(&self) -> &'a str {
+        self.name
+    }
+    /// `(offset, length)` of each section, indexed by `kind - 1`. [Unit: bytes]
+    pub fn sections(&self) -> [(u32, u32); kind::COUNT as usize] {
+        self.sections
+    }
+    /// Size of one entry. [Unit: bytes]
+    pub fn entry_len(&self) -> usize {
+        if self.flags & FLAG_WIDE_IDS != 0 {
+            ENTRY_LEN_WIDE
+        } else {
+            ENTRY_LEN_NARROW
+        }
+    }
+    fn delta_len(&self) -> usize {
+        if self.flags & FLAG_WIDE_DELTAS != 0 {
+            2
+        } else {
+            1
+        }
+    }
+
+    /// `true` for a blocked cell; `true` also when `cell` is out of range.
+    #[inline]
+    pub fn is_blocked(&self, cell: u32) -> bool {
+        match self.occupancy.get(us(cell >> 3)) {
+            Some(b) if cell < self.cells => (b >> (cell & 7)) & 1 != 0,
+            _ => true,
+        }
+    }
+
+    #[inline]
+    fn delta(&self, cell: usize) -> u32 {
+        if self.flags & FLAG_WIDE_DELTAS != 0 {
+            match self
+                .deltas
+                .get(cell.saturating_mul(2)..cell.saturating_mul(2).saturating_add(2))
+            {
+                Some(&[a, b]) => u32::from(u16::from_le_bytes([a, b])),
+                _ => 0,
+            }
+        } else {
+            self.deltas.get(cell).map_or(0, |d| u32::from(*d))
+        }
+    }
+
+    /// Entry index range `start..end` of a cell; `0..0` when out of range.
+    #[inline]
+    pub fn cell_range(&self, cell: u32) -> (u32, u32) {
+        if cell >= self.cells {
+            return (0, 0);
+        }
+        let bi = us(cell >> self.block_shift);
+        let base = self.blocks.get(bi).map_or(0, |v| v.get());
+        let start = base.saturating_add(self.delta(us(cell)));
+        let next = cell.saturating_add(1);
+        let end = if next == self.cells || next & ((1u32 << self.block_shift).wrapping_sub(1)) == 0
+        {
+            self.blocks.get(bi.saturating_add(1)).map_or(0, |v| v.get())
+        } else {
+            base.saturating_add(self.delta(us(next)))
+        };
+        (start, end.max(start))
+    }
+
+    /// Entry `i`; a zero entry when out of range.
+    #[inline]
+    pub fn entry(&self, i: u32) -> Entry {
+        let ew = self.entry_len();
+        let off = us(i).saturating_mul(ew);
+        match self.entries.get(off..off.saturating_add(ew)) {
+            Some(&[a, b, c, d, e, f]) => Entry {
+                mtr: u32::from(u16::from_le_bytes([a, b])),
+                s: u16::from_le_bytes([c, d]),
+                t: u16::from_le_bytes([e, f]),
+            },
+            Some(&[a, b, c, d, e, f, g, h]) => Entry {
+                mtr: u32::from_le_bytes([a, b, c, d]),
+                s: u16::from_le_bytes([e, f]),
+                t: u16::from_le_bytes([g, h]),
+            },
+            _ => Entry { mtr: 0, s: 0, t: 0 },
+        }
+    }
+
+    /// MTR record `i`, `None` when out of range.
+    #[inline]
+    pub fn mtr(&self, i: u32) -> Option<MtrRecordView> {
+        self.mtrs.get(us(i)).map(record)
+    }
+
+    /// Vertex `i` (global index); NaN when out of range.
+    #[inline]
+    pub fn vertex(&self, i: u32) -> [f32; 2] {
+        self.vertices
+            .get(us(i))
+            .map_or([f32::NAN; 2], |v| [v[0].get(), v[1].get()])
+    }
+
+    /// Cumulative length at vertex `i` (global index); NaN when out of range.
+    #[inline]
+    pub fn cum(&self, i: u32) -> f32 {
+        self.cum.get(us(i)).map_or(f32::NAN, |v| v.get())
+    }
+
+    /// Overlap item `i` (global index); `u32::MAX` when out of range.
+    #[inline]
+    pub fn overlap(&self, i: u32) -> u32 {
+        self.overlaps.get(us(i)).map_or(u32::MAX, |v| v.get())
+    }
+
+    /// The overlap ids of MTR `mtr` as raw little-endian words.
+    pub fn overlaps_of(&self, mtr: u32) -> &'a [U32] {
+        match self.mtr(mtr) {
+            Some(r) => self.overlap_list(r),
+            None => &[],
+        }
+    }
+
+    /// The vertices of MTR `mtr`'s path.
+    pub fn path_of(&self, mtr: u32) -> (&'a [[F32; 2]], &'a [F32]) {
+        match self.mtr(mtr) {
+            Some(r) => {
+                let a = us(r.path_start);
+                let b = a.saturating_add(us(r.path_count));
+                (
+                    self.vertices.get(a..b).unwrap_or(&[]),
+                    self.cum.get(a..b).unwrap_or(&[]),
+                )
+            }
+            None => (&[], &[]),
+        }
+    }
+}
+
+/// Tolerance of the cumulative-length check, relative to
+/// `1 + |π| + max(|x|, |y|)` of the vertex: `2^-14`.
+pub const PATH_TOLERANCE: f64 = 1.0 / 16384.0;
+
+const EMPTY_RECORD: MtrRecordView = MtrRecordView {
+    length: 0.0,
+    edge: 0,
+    path_start: 0,
+    path_count: 0,
+    overlap_start: 0,
+    overlap_count: 0,
+};
+
+fn record(r: &MtrRecord) -> MtrRecordView {
+    MtrRecordView {
+        length: r.length.get(),
+        edge: r.edge.get(),
+        path_start: r.path_start.get(),
+        path_count: r.path_count.get(),
+        overlap_start: r.overlap_start.get(),
+        overlap_count: r.overlap_count.get(),
+    }
+}

@@ -1,0 +1,483 @@
+//! `Compiled` ⇄ `.mtr` bytes, and human/JSON dumps of a `.mtr` file.
+//!
+//! In: a [`Compiled`] (from `compile`) or `.mtr` bytes. Out: canonical
+//! `.mtr` bytes ([`to_bytes`], deterministic: same `Compiled` → same bytes),
+//! a `Compiled` rebuilt from a file ([`decode`]: grid, MTRs with paths,
+//! cumulative lengths and quantized intervals, overlaps, hashes; the
+//! medial-axis graph and the statistics other than counts are not in the
+//! file and come back empty), a text report ([`inspect_text`]) and the JSON
+//! of issue 3 §6 ([`inspect_json`]).
+//!
+//! Everything read goes through `mtr-runtime`'s validating loader, so these
+//! functions see exactly what a game would see. Values in the file are
+//! `f32` and interval ends are `u16` fractions of |π| (error ≤ 1/131070 of
+//! |π|); decoded values are those, widened to `f64`.
+
+use crate::map::Grid;
+use crate::model::{CompileParams, CompileStats, Compiled, MedialGraph, Mtr, MtrCell};
+use core::fmt::Write as _;
+use mtr_format::write::{FileInput, MtrInput, WriteError};
+use mtr_runtime::{LoadError, MtrMap};
+use serde_json::{Value, json};
+
+/// Errors of this module.
+#[derive(Debug, thiserror::Error)]
+pub enum MtrFileError {
+    /// The bytes are not a valid `.mtr` file.
+    #[error("invalid .mtr file: {0}")]
+    Load(#[from] LoadError),
+    /// The `Compiled` value cannot be written.
+    #[error("cannot write .mtr: {0}")]
+    Write(#[from] WriteError),
+}
+
+/// FNV-1a 64 of `bytes`.
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// The hash of the compiler parameters stored in the header: FNV-1a 64 of
+/// the `Debug` text of `params` with `threads` set to `None` (the thread
+/// count never changes the output). Any parameter added later is included
+/// automatically.
+pub fn params_hash(params: &CompileParams) -> u64 {
+    let mut p = params.clone();
+    p.threads = None;
+    fnv1a64(format!("{p:?}").as_bytes())
+}
+
+/// Encodes `c` as `.mtr` bytes.
+///
+/// # Errors
+/// When `c` breaks its own invariants (cells out of range or blocked,
+/// `s > t`, empty path, inconsistent cumulative lengths, a grid side above
+/// 65536).
+pub fn try_to_bytes(c: &Compiled) -> Result<Vec<u8>, MtrFileError> {
+    let cells: Vec<Vec<(u32, f64, f64)>> = c
+        .mtrs
+        .iter()
+        .map(|m| m.cells.iter().map(|x| (x.cell, x.s, x.t)).collect())
+        .collect();
+    let mtrs: Vec<MtrInput<'_>> = c
+        .mtrs
+        .iter()
+        .zip(&cells)
+        .map(|(m, cells)| MtrInput {
+            edge: m.edge,
+            path: &m.path,
+            cum_length: &m.cum_length,
+            cells,
+        })
+        .collect();
+    let input = FileInput {
+        name: &c.name,
+        source_hash: c.source_hash,
+        params_hash: params_hash(&c.params),
+        width: c.grid.width,
+        height: c.grid.height,
+        cell_size: c.grid.cell_size,
+        origin: c.grid.origin,
+        blocked: &c.grid.blocked,
+        mtrs: &mtrs,
+        overlaps: &c.overlaps,
+    };
+    Ok(mtr_format::write::write(&input)?)
+}
+
+/// Encodes `c` as `.mtr` bytes (deterministic).
+///
+/// # Panics
+/// Only if `c` breaks the invariants of [`Compiled`] (see [`try_to_bytes`],
+/// which returns them as an error).
+pub fn to_bytes(c: &Compiled) -> Vec<u8> {
+    match try_to_bytes(c) {
+        Ok(b) => b,
+        Err(e) => panic!("Compiled value breaks its invariants: {e}"),
+    }
+}
+
+/// Rebuilds a [`Compiled`] from `.mtr` bytes (validated first).
+///
+/// The graph is empty, `params` is the default (only its hash is stored),
+/// and the statistics hold the counts the file implies (cells, free cells,
+/// MTRs, covered cells, entries), no timings.
+///
+/// # Errors
+/// [`MtrFileError::Load`] for an invalid file.
+pub fn decode(bytes: &[u8]) -> Result<Compiled, MtrFileError> {
+    let m = MtrMap::from_bytes(bytes)?;
+    let w = m.width();
+    let h = m.height();
+    let n = w as usize * h as usize;
+    let blocked: Vec<bool> = (0..n as u32).map(|i| !m.is_free(i)).collect();
+    let grid = Grid {
+        width: w,
+        height: h,
+        cell_size: f64::from(m.cell_size()),
+        origin: [f64::from(m.origin()[0]), f64::from(m.origin()[1])],
+        blocked,
+    };
+    let mut cells: Vec<Vec<MtrCell>> = vec![Vec::new(); m.mtr_count() as usize];
+    let mut covered = 0u64;
+    for cell in 0..n as u32 {
+        let mut any = false;
+        for e in m.entries(cell) {
+            any = true;
+            if let Some(v) = cells.get_mut(e.mtr as usize) {
+                v.push(MtrCell {
+                    cell,
+                    s: f64::from(e.s),
+                    t: f64::from(e.t),
+                });
+            }
+        }
+        covered += u64::from(any);
+    }
+    let mut mtrs = Vec::with_capacity(m.mtr_count() as usize);
+    let mut overlaps = Vec::new();
+    for (id, cells) in (0..m.mtr_count()).zip(cells) {
+        let path: Vec<[f64; 2]> = m
+            .path_vertices(id)
+            .map(|p| [f64::from(p[0]), f64::from(p[1])])
+            .collect();
+        let cum_length: Vec<f64> = m.path_cum_lengths(id).map(f64::from).collect();
+        overlaps.extend(m.overlapping(id).filter(|&j| j > id).map(|j| (id, j)));
+        mtrs.push(Mtr {
+            id,
+            edge: m.mtr_edge(id),
+            path,
+            cum_length,
+            length: f64::from(m.path_length(id)),
+            cells,
+        });
+    }
+    let stats = CompileStats {
+        cells: n as u64,
+        free_cells: grid.free_count() as u64,
+        mtrs_before_pruning: 0,
+        covered_cells: covered,
+        entries: u64::from(m.file().entry_count()),
+        ..CompileStats::default()
+    };
+    Ok(Compiled {
+        name: m.name().to_string(),
+        grid,
+        graph: MedialGraph::default(),
+        mtrs,
+        overlaps,
+        stats,
+        params: CompileParams::default(),
+        source_hash: m.source_hash(),
+    })
+}
+
+/// A text report of a `.mtr` file: header, sections with sizes, statistics.
+///
+/// # Errors
+/// [`MtrFileError::Load`] for an invalid file.
+pub fn inspect_text(bytes: &[u8]) -> Result<String, MtrFileError> {
+    let m = MtrMap::from_bytes(bytes)?;
+    let f = m.file();
+    let mut s = String::new();
+    let n = u64::from(f.cell_count());
+    let free = (0..f.cell_count()).filter(|&i| m.is_free(i)).count() as u64;
+    let covered = (0..f.cell_count())
+        .filter(|&i| m.entries(i).len() > 0)
+        .count() as u64;
+    let o = m.origin();
+    let _ = writeln!(
+        s,
+        "file: .mtr version {}, {} bytes",
+        mtr_format::layout::VERSION,
+        bytes.len()
+    );
+    let _ = writeln!(s, "name: {:?}", m.name());
+    let _ = writeln!(s, "source hash: {:016x}", m.source_hash());
+    let _ = writeln!(s, "params hash: {:016x}", m.params_hash());
+    let _ = writeln!(
+        s,
+        "flags: {:#x}{}{}",
+        f.flags(),
+        if f.flags() & mtr_format::layout::FLAG_WIDE_IDS != 0 {
+            " wide-ids"
+        } else {
+            ""
+        },
+        if f.flags() & mtr_format::layout::FLAG_WIDE_DELTAS != 0 {
+            " wide-deltas"
+        } else {
+            ""
+        }
+    );
+    let _ = writeln!(
+        s,
+        "grid: {} x {} cells, cell size {}, origin ({}, {})",
+        m.width(),
+        m.height(),
+        m.cell_size(),
+        o[0],
+        o[1]
+    );
+    let _ = writeln!(s, "cells per offset block: {}", 1u32 << f.block_shift());
+    let _ = writeln!(s, "sections:");
+    let _ = writeln!(s, "  {:<20} {:>10} {:>10}", "kind", "offset", "bytes");
+    let _ = writeln!(
+        s,
+        "  {:<20} {:>10} {:>10}",
+        "header+table",
+        0,
+        f.sections()[0].0
+    );
+    for (i, (off, len)) in f.sections().iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "  {:<20} {:>10} {:>10}",
+            mtr_format::layout::kind::name(i as u32 + 1),
+            off,
+            len
+        );
+    }
+    let _ = writeln!(s, "statistics:");
+    let _ = writeln!(s, "  cells: {n}");
+    let _ = writeln!(s, "  free cells: {free}");
+    let _ = writeln!(s, "  mtrs: {}", m.mtr_count());
+    let _ = writeln!(s, "  interval entries: {}", f.entry_count());
+    let _ = writeln!(s, "  path vertices: {}", f.vertex_count());
+    let _ = writeln!(s, "  overlapping pairs: {}", f.overlap_count() / 2);
+    let pct = if free == 0 {
+        100.0
+    } else {
+        100.0 * covered as f64 / free as f64
+    };
+    let _ = writeln!(s, "  covered free cells: {covered} ({pct:.2}%)");
+    let per = if free == 0 {
+        0.0
+    } else {
+        f.entry_count() as f64 / free as f64
+    };
+    let _ = writeln!(s, "  entries per free cell: {per:.3}");
+    let bpf = if free == 0 {
+        0.0
+    } else {
+        bytes.len() as f64 / free as f64
+    };
+    let _ = writeln!(s, "  bytes per free cell: {bpf:.3}");
+    let _ = writeln!(s, "mtrs:");
+    for id in 0..m.mtr_count() {
+        let cells = (0..f.cell_count())
+            .filter(|&c| m.entries(c).any(|e| e.mtr == id))
+            .count();
+        let _ = writeln!(
+            s,
+            "  {id}: edge {}, length {}, {} vertices, {} cells, overlaps [{}]",
+            m.mtr_edge(id),
+            m.path_length(id),
+            m.path_vertices(id).count(),
+            cells,
+            m.overlapping(id)
+                .map(|j| j.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    Ok(s)
+}
+
+/// The JSON dump of issue 3 §6:
+/// `{"grid": {"width","height","cell_size","origin","rows"}, "mtrs": [{"id","path","length","cells": [[c,r,s,t],...]}]}`
+/// plus extra fields (`name`, `source_hash`, `params_hash`, per-MTR `edge`
+/// and `overlaps`). `rows[r]` has character `c` = `.` (free) or `@`
+/// (blocked) for cell (c, r); `s`, `t` are the stored (quantized) values.
+///
+/// # Errors
+/// [`MtrFileError::Load`] for an invalid file.
+pub fn inspect_json(bytes: &[u8]) -> Result<Value, MtrFileError> {
+    let c = decode(bytes)?;
+    let w = c.grid.width as usize;
+    let rows: Vec<String> = c
+        .grid
+        .blocked
+        .chunks(w.max(1))
+        .map(|row| row.iter().map(|&b| if b { '@' } else { '.' }).collect())
+        .collect();
+    let mtrs: Vec<Value> = c
+        .mtrs
+        .iter()
+        .map(|m| {
+            let overl: Vec<u32> = c
+                .overlaps
+                .iter()
+                .filter_map(|&(a, b)| if a == m.id { Some(b) } else if b == m.id { Some(a) } else { None })
+                .collect();
+            json!({
+                "id": m.id,
+                "edge": m.edge,
+                "path": m.path,
+                "length": m.length,
+                "overlaps": overl,
+                "cells": m.cells.iter().map(|x| json!([x.cell as usize % w, x.cell as usize / w, x.s, x.t])).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    Ok(json!({
+        "name": c.name,
+        "source_hash": format!("{:016x}", c.source_hash),
+        "params_hash": format!("{:016x}", MtrMap::from_bytes(bytes)?.params_hash()),
+        "grid": {
+            "width": c.grid.width,
+            "height": c.grid.height,
+            "cell_size": c.grid.cell_size,
+            "origin": c.grid.origin,
+            "rows": rows,
+        },
+        "mtrs": mtrs,
+    }))
+}
+
+/// A small hand-built [`Compiled`] (7×5 grid, a wall, three MTRs) for tests
+/// and examples that must not depend on the compiler pipeline.
+#[doc(hidden)]
+pub fn sample_compiled() -> Compiled {
+    let mut grid = Grid::new_free(7, 5, 1.0, [0.0, 0.0]);
+    for r in 1..4 {
+        grid.blocked[r * 7 + 3] = true;
+    }
+    let path = |pts: &[[f64; 2]]| -> (Vec<[f64; 2]>, Vec<f64>, f64) {
+        let mut cum = vec![0.0];
+        for w in pts.windows(2) {
+            let d = ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt();
+            cum.push(cum.last().copied().unwrap_or(0.0) + d);
+        }
+        let l = *cum.last().unwrap_or(&0.0);
+        (pts.to_vec(), cum, l)
+    };
+    let mk = |id: u32, pts: &[[f64; 2]], cells: Vec<MtrCell>| {
+        let (path, cum_length, length) = path(pts);
+        Mtr {
+            id,
+            edge: id + 10,
+            path,
+            cum_length,
+            length,
+            cells,
+        }
+    };
+    let cell = |c: u32, r: u32, s: f64, t: f64| MtrCell {
+        cell: r * 7 + c,
+        s,
+        t,
+    };
+    let m0 = mk(
+        0,
+        &[[0.5, 0.5], [3.5, 0.5], [6.5, 0.5]],
+        vec![
+            cell(0, 0, 0.0, 0.4),
+            cell(1, 0, 0.0, 0.6),
+            cell(2, 0, 0.1, 0.8),
+            cell(4, 0, 0.3, 1.0),
+            cell(0, 1, 0.0, 0.33),
+        ],
+    );
+    let m1 = mk(
+        1,
+        &[[1.5, 0.5], [1.5, 4.5]],
+        vec![
+            cell(1, 0, 0.0, 1.0),
+            cell(1, 1, 0.0, 1.0),
+            cell(1, 2, 0.123456, 0.987654),
+            cell(2, 4, 0.5, 0.5),
+        ],
+    );
+    let m2 = mk(2, &[[5.0, 1.0]], vec![cell(5, 2, 0.0, 0.0)]);
+    let mtrs = vec![m0, m1, m2];
+    Compiled {
+        name: "sample".into(),
+        grid,
+        graph: MedialGraph::default(),
+        mtrs,
+        overlaps: vec![(0, 1)],
+        stats: CompileStats::default(),
+        params: CompileParams::default(),
+        source_hash: 0x1234_5678_9abc_def0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_sample() {
+        let c = sample_compiled();
+        let b = to_bytes(&c);
+        assert_eq!(b, to_bytes(&c.clone()), "deterministic");
+        let d = decode(&b).unwrap();
+        assert_eq!(d.grid, c.grid);
+        assert_eq!(d.name, c.name);
+        assert_eq!(d.source_hash, c.source_hash);
+        assert_eq!(d.overlaps, c.overlaps);
+        assert_eq!(d.mtrs.len(), c.mtrs.len());
+        for (a, b) in c.mtrs.iter().zip(&d.mtrs) {
+            assert_eq!(a.id, b.id);
+            assert_eq!(a.edge, b.edge);
+            assert_eq!(a.path, b.path);
+            assert_eq!(a.cum_length, b.cum_length);
+            assert!((a.length - b.length).abs() < 1e-5);
+            assert_eq!(a.cells.len(), b.cells.len());
+            for (x, y) in a.cells.iter().zip(&b.cells) {
+                assert_eq!(x.cell, y.cell);
+                assert!((x.s - y.s).abs() <= 0.5 / 65535.0 + 1e-7);
+                assert!((x.t - y.t).abs() <= 0.5 / 65535.0 + 1e-7);
+            }
+        }
+        // Decoding then encoding again is a fixed point.
+        let mut d2 = d.clone();
+        d2.params = c.params.clone();
+        assert_eq!(to_bytes(&d2), b);
+    }
+
+    #[test]
+    fn json_schema() {
+        let b = to_bytes(&sample_compiled());
+        let j = inspect_json(&b).unwrap();
+        assert_eq!(j["grid"]["width"], 7);
+        assert_eq!(j["grid"]["height"], 5);
+        assert_eq!(j["grid"]["cell_size"], 1.0);
+        assert_eq!(j["grid"]["origin"], json!([0.0, 0.0]));
+        assert_eq!(j["grid"]["rows"][1], "...@...");
+        assert_eq!(j["grid"]["rows"].as_array().unwrap().len(), 5);
+        let m1 = &j["mtrs"][1];
+        assert_eq!(m1["id"], 1);
+        assert_eq!(m1["path"], json!([[1.5, 0.5], [1.5, 4.5]]));
+        assert_eq!(m1["length"], 4.0);
+        assert_eq!(m1["cells"][3][0], 2);
+        assert_eq!(m1["cells"][3][1], 4);
+        assert!((m1["cells"][2][2].as_f64().unwrap() - 0.123456).abs() < 1e-5);
+        let t = inspect_text(&b).unwrap();
+        assert!(t.contains("grid: 7 x 5 cells"), "{t}");
+        assert!(t.contains("mtrs: 3"), "{t}");
+    }
+
+    #[test]
+    fn invalid_compiled_is_an_error() {
+        let mut c = sample_compiled();
+        c.mtrs[0].cells.push(MtrCell {
+            cell: 7 + 3,
+            s: 0.0,
+            t: 0.1,
+        }); // blocked cell
+        assert!(try_to_bytes(&c).is_err());
+        let mut c = sample_compiled();
+        c.mtrs[1].cells[0].s = 0.9;
+        c.mtrs[1].cells[0].t = 0.1;
+        assert!(try_to_bytes(&c).is_err());
+        let mut c = sample_compiled();
+        c.overlaps.push((1, 1));
+        assert!(try_to_bytes(&c).is_err());
+    }
+}
