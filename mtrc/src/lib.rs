@@ -4,6 +4,12 @@
 //! (distance transform → approximate medial axis → per-edge MTRs → pruning)
 //! into a [`model::Compiled`] → [`mtrfile`] writes `.mtr` bytes. [`render`]
 //! draws any stage.
+pub mod distance;
+pub mod error;
+pub mod fsutil;
 pub mod map;
+pub mod medial_axis;
 pub mod model;
 pub mod mtrfile;
+pub mod raster;
+pub mod read;

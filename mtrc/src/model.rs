@@ -3,7 +3,7 @@
 //! serialized by [`crate::mtrfile`].
 
 use crate::map::{Grid, Point};
-use std::time::Duration;
+use core::time::Duration;
 
 /// Kind of a medial-axis graph node.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
