@@ -1,1 +1,19 @@
-//! The simulator.
+//! The simulator: a flock of targets, the cameras that follow it, and the
+//! paper's experiments (Vo & Lien 2010, section 9).
+//!
+//! Data flow: a `.mtr` file is loaded by `mtr_runtime` and wrapped as an
+//! [`env::Env`]; [`flock::Flock`] moves the targets; each step a
+//! [`camera::Camera`] is told only what it sees (judged by
+//! `mtr_runtime::sees`) and returns its next pose; [`run`] records the
+//! metrics; [`experiment`] runs many seeds in parallel (rayon) and writes
+//! tables and plots; [`replay`] draws one run.
+pub mod camera;
+pub mod env;
+pub mod experiment;
+pub mod flock;
+pub mod geom;
+pub mod nav;
+pub mod report;
+pub mod rng;
+pub mod run;
+pub mod stats;

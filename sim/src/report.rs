@@ -1,0 +1,380 @@
+//! Tables and plots of experiment rows: CSV (one row per data point),
+//! Markdown (pivot tables a person reads) and a hand-written SVG plot
+//! (grouped bars per environment, or one line panel per environment for a
+//! sweep). All output is a pure function of the rows: same rows, same bytes.
+use crate::experiment::{Row, Sweep};
+use core::fmt::Write as _;
+
+/// The CSV header (the first nine columns are the documented contract).
+pub const CSV_HEADER: &str = "env,camera,targets,speed_ratio,runs,steps,visibility_mean,visibility_std,plan_us_median,plan_us_p99,distance_per_step,violations,goals_per_run";
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The rows as CSV.
+pub fn csv(rows: &[Row]) -> String {
+    let mut s = String::from(CSV_HEADER);
+    s.push('\n');
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{:.4},{:.4},{:.2},{:.2},{:.4},{},{:.2}",
+            csv_field(&r.env),
+            csv_field(&r.camera),
+            r.targets,
+            r.speed_ratio,
+            r.runs,
+            r.steps,
+            r.visibility_mean,
+            r.visibility_std,
+            r.plan_us_median,
+            r.plan_us_p99,
+            r.distance_per_step,
+            r.violations,
+            r.goals_per_run
+        );
+    }
+    s
+}
+
+fn uniq<T: PartialEq + Clone>(it: impl Iterator<Item = T>) -> Vec<T> {
+    let mut v: Vec<T> = Vec::new();
+    for x in it {
+        if !v.contains(&x) {
+            v.push(x);
+        }
+    }
+    v
+}
+
+fn x_of(r: &Row, sweep: Sweep) -> String {
+    match sweep {
+        Sweep::None => String::new(),
+        Sweep::Targets => r.targets.to_string(),
+        Sweep::Speed => format!("{}", r.speed_ratio),
+    }
+}
+
+/// Markdown: a visibility pivot (mean ± std), a planning-time pivot (median
+/// µs per step), and the protocol line.
+pub fn markdown(title: &str, rows: &[Row], sweep: Sweep) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# {title}\n");
+    if let Some(r) = rows.first() {
+        let _ = writeln!(s, "{} runs × {} steps per data point.\n", r.runs, r.steps);
+    }
+    let cams = uniq(rows.iter().map(|r| r.camera.clone()));
+    let keys = uniq(rows.iter().map(|r| (r.env.clone(), x_of(r, sweep))));
+    let xname = match sweep {
+        Sweep::None => None,
+        Sweep::Targets => Some("targets"),
+        Sweep::Speed => Some("speed ratio"),
+    };
+    let table = |s: &mut String, head: &str, cell: &dyn Fn(&Row) -> String| {
+        let _ = writeln!(s, "## {head}\n");
+        let _ = write!(s, "| env |");
+        if let Some(x) = xname {
+            let _ = write!(s, " {x} |");
+        }
+        for c in &cams {
+            let _ = write!(s, " {c} |");
+        }
+        s.push('\n');
+        let ncol = cams.len() + 1 + xname.is_some() as usize;
+        s.push('|');
+        for i in 0..ncol {
+            s.push_str(if i == 0 { "---|" } else { "--:|" });
+        }
+        s.push('\n');
+        for (env, x) in &keys {
+            let _ = write!(s, "| {env} |");
+            if xname.is_some() {
+                let _ = write!(s, " {x} |");
+            }
+            for c in &cams {
+                match rows
+                    .iter()
+                    .find(|r| &r.env == env && &x_of(r, sweep) == x && &r.camera == c)
+                {
+                    Some(r) => {
+                        let _ = write!(s, " {} |", cell(r));
+                    }
+                    None => s.push_str(" – |"),
+                }
+            }
+            s.push('\n');
+        }
+        s.push('\n');
+    };
+    table(
+        &mut s,
+        "Normalized visibility (mean ± std over runs)",
+        &|r| format!("{:.3} ± {:.3}", r.visibility_mean, r.visibility_std),
+    );
+    table(
+        &mut s,
+        "Planning time per step (median µs; p99 in brackets)",
+        &|r| format!("{} ({})", fmt_us(r.plan_us_median), fmt_us(r.plan_us_p99)),
+    );
+    table(&mut s, "Camera distance per step (world units)", &|r| {
+        format!("{:.3}", r.distance_per_step)
+    });
+    let viol: u64 = rows.iter().map(|r| r.violations).sum();
+    let _ = writeln!(
+        s,
+        "Camera moves corrected by the simulator (too fast or into an obstacle), all rows: {viol}."
+    );
+    s
+}
+
+fn fmt_us(x: f64) -> String {
+    if !x.is_finite() {
+        "–".into()
+    } else if x >= 100.0 {
+        format!("{x:.0}")
+    } else if x >= 10.0 {
+        format!("{x:.1}")
+    } else {
+        format!("{x:.2}")
+    }
+}
+
+/// A colour per camera name (stable across plots).
+pub fn camera_colour(name: &str) -> &'static str {
+    match name {
+        "reactive" => "#8c8c8c",
+        "io-25" => "#e6a23c",
+        "io-50" => "#b5651d",
+        "var" => "#9b59b6",
+        "mtr-noghost" => "#5dade2",
+        "mtr" => "#1f5fbf",
+        "upper" => "#27ae60",
+        _ => "#c0392b",
+    }
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// The SVG plot of the rows.
+pub fn svg(title: &str, rows: &[Row], sweep: Sweep) -> String {
+    match sweep {
+        Sweep::None => bars(title, rows),
+        _ => lines(title, rows, sweep),
+    }
+}
+
+fn bars(title: &str, rows: &[Row]) -> String {
+    let envs = uniq(rows.iter().map(|r| r.env.clone()));
+    let cams = uniq(rows.iter().map(|r| r.camera.clone()));
+    let bw = 14.0;
+    let gw = bw * cams.len() as f64 + 24.0;
+    let (ml, mt, ph) = (60.0, 50.0, 260.0);
+    let w = ml + gw * envs.len() as f64 + 150.0;
+    let h = mt + ph + 60.0;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(
+        s,
+        r#"<rect width="100%" height="100%" fill="white"/><text x="{ml}" y="24" font-size="15">{}</text>"#,
+        esc(title)
+    );
+    axis_y(&mut s, ml, mt, ph, gw * envs.len() as f64);
+    for (ei, env) in envs.iter().enumerate() {
+        let gx = ml + ei as f64 * gw + 12.0;
+        for (ci, cam) in cams.iter().enumerate() {
+            let Some(r) = rows.iter().find(|r| &r.env == env && &r.camera == cam) else {
+                continue;
+            };
+            let v = r.visibility_mean.clamp(0.0, 1.0);
+            let x = gx + ci as f64 * bw;
+            let y = mt + ph * (1.0 - v);
+            let _ = writeln!(
+                s,
+                r#"<rect x="{x:.1}" y="{y:.1}" width="{:.1}" height="{:.1}" fill="{}"><title>{} {}: {:.3} ± {:.3}</title></rect>"#,
+                bw - 2.0,
+                ph * v,
+                camera_colour(cam),
+                esc(env),
+                esc(cam),
+                r.visibility_mean,
+                r.visibility_std
+            );
+            let lo = (r.visibility_mean - r.visibility_std).clamp(0.0, 1.0);
+            let hi = (r.visibility_mean + r.visibility_std).clamp(0.0, 1.0);
+            let cx = x + (bw - 2.0) / 2.0;
+            let _ = writeln!(
+                s,
+                r#"<line x1="{cx:.1}" x2="{cx:.1}" y1="{:.1}" y2="{:.1}" stroke="black" stroke-width="1"/>"#,
+                mt + ph * (1.0 - lo),
+                mt + ph * (1.0 - hi)
+            );
+        }
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+            gx + bw * cams.len() as f64 / 2.0,
+            mt + ph + 18.0,
+            esc(env)
+        );
+    }
+    legend(&mut s, &cams, ml + gw * envs.len() as f64 + 20.0, mt);
+    s.push_str("</svg>\n");
+    s
+}
+
+fn axis_y(s: &mut String, x: f64, top: f64, h: f64, w: f64) {
+    for i in 0..=5 {
+        let v = i as f64 / 5.0;
+        let y = top + h * (1.0 - v);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{x}" x2="{:.1}" y1="{y:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" text-anchor="end">{v:.1}</text>"##,
+            x + w,
+            x - 6.0,
+            y + 4.0
+        );
+    }
+    let _ = writeln!(
+        s,
+        r#"<line x1="{x}" x2="{x}" y1="{top}" y2="{:.1}" stroke="black"/>"#,
+        top + h
+    );
+    let _ = writeln!(
+        s,
+        r#"<text transform="translate({:.1},{:.1}) rotate(-90)" text-anchor="middle">normalized visibility</text>"#,
+        x - 38.0,
+        top + h / 2.0
+    );
+}
+
+fn legend(s: &mut String, cams: &[String], x: f64, y: f64) {
+    for (i, c) in cams.iter().enumerate() {
+        let yy = y + i as f64 * 18.0;
+        let _ = writeln!(
+            s,
+            r#"<rect x="{x:.1}" y="{yy:.1}" width="12" height="12" fill="{}"/><text x="{:.1}" y="{:.1}">{}</text>"#,
+            camera_colour(c),
+            x + 18.0,
+            yy + 10.0,
+            esc(c)
+        );
+    }
+}
+
+fn lines(title: &str, rows: &[Row], sweep: Sweep) -> String {
+    let envs = uniq(rows.iter().map(|r| r.env.clone()));
+    let cams = uniq(rows.iter().map(|r| r.camera.clone()));
+    let xv = |r: &Row| {
+        if sweep == Sweep::Targets {
+            r.targets as f64
+        } else {
+            r.speed_ratio as f64
+        }
+    };
+    let xs = uniq(rows.iter().map(|r| xv(r).to_bits()));
+    let xmin = xs
+        .iter()
+        .map(|b| f64::from_bits(*b))
+        .fold(f64::INFINITY, f64::min);
+    let xmax = xs
+        .iter()
+        .map(|b| f64::from_bits(*b))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let span = if xmax > xmin { xmax - xmin } else { 1.0 };
+    let (pw, ph, gap, ml, mt) = (230.0, 220.0, 70.0, 60.0, 50.0);
+    let w = ml + (pw + gap) * envs.len() as f64 + 130.0;
+    let h = mt + ph + 70.0;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(
+        s,
+        r#"<rect width="100%" height="100%" fill="white"/><text x="{ml}" y="24" font-size="15">{}</text>"#,
+        esc(title)
+    );
+    for (ei, env) in envs.iter().enumerate() {
+        let px = ml + ei as f64 * (pw + gap);
+        axis_y(&mut s, px, mt, ph, pw);
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="13">{}</text>"#,
+            px + pw / 2.0,
+            mt - 8.0,
+            esc(env)
+        );
+        for b in &xs {
+            let x = f64::from_bits(*b);
+            let sx = px + pw * (x - xmin) / span;
+            let _ = writeln!(
+                s,
+                r#"<text x="{sx:.1}" y="{:.1}" text-anchor="middle">{x}</text>"#,
+                mt + ph + 16.0
+            );
+        }
+        let xl = if sweep == Sweep::Targets {
+            "targets"
+        } else {
+            "target speed / camera speed"
+        };
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{xl}</text>"#,
+            px + pw / 2.0,
+            mt + ph + 34.0
+        );
+        for cam in &cams {
+            let mut pts: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| &r.env == env && &r.camera == cam)
+                .map(|r| (xv(r), r.visibility_mean.clamp(0.0, 1.0)))
+                .collect();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let path: Vec<String> = pts
+                .iter()
+                .map(|(x, v)| {
+                    format!(
+                        "{:.1},{:.1}",
+                        px + pw * (x - xmin) / span,
+                        mt + ph * (1.0 - v)
+                    )
+                })
+                .collect();
+            let _ = writeln!(
+                s,
+                r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="2"/>"#,
+                path.join(" "),
+                camera_colour(cam)
+            );
+            for (x, v) in &pts {
+                let _ = writeln!(
+                    s,
+                    r#"<circle cx="{:.1}" cy="{:.1}" r="3" fill="{}"><title>{} {} x={}: {:.3}</title></circle>"#,
+                    px + pw * (x - xmin) / span,
+                    mt + ph * (1.0 - v),
+                    camera_colour(cam),
+                    esc(env),
+                    esc(cam),
+                    x,
+                    v
+                );
+            }
+        }
+    }
+    legend(&mut s, &cams, ml + (pw + gap) * envs.len() as f64, mt);
+    s.push_str("</svg>\n");
+    s
+}

@@ -1,0 +1,108 @@
+//! The experiment runner on plain grid scenes (baseline cameras only; the
+//! MTR cameras are exercised by the workspace tests on compiled maps).
+use mtr_sim::env::GridEnv;
+use mtr_sim::experiment::{
+    CameraKind, ExperimentSpec, GridScene, Scenario, Scene, SimParams, run_experiment,
+};
+
+fn scene(name: &str) -> GridScene {
+    let mut rows = vec!["#".repeat(48)];
+    for r in 0..30 {
+        let mut row = format!("#{}#", ".".repeat(46));
+        if r % 10 == 5 {
+            row.replace_range(10..14, "####");
+            row.replace_range(30..33, "###");
+        }
+        rows.push(row);
+    }
+    rows.push("#".repeat(48));
+    let refs: Vec<&str> = rows.iter().map(|s| s.as_str()).collect();
+    GridScene {
+        name: name.into(),
+        env: GridEnv::from_ascii(&refs),
+    }
+}
+
+fn spec(threads_seed: u64) -> ExperimentSpec {
+    let cams = [CameraKind::Reactive, CameraKind::Io(5), CameraKind::Var];
+    let scenarios = cams
+        .iter()
+        .map(|&camera| Scenario {
+            env: 0,
+            camera,
+            targets: 12,
+            speed_ratio: 0.5,
+        })
+        .collect();
+    ExperimentSpec {
+        name: "t".into(),
+        scenarios,
+        runs: 3,
+        steps: 300,
+        seed: threads_seed,
+        sim: SimParams {
+            r_far: 14.0,
+            ..SimParams::default()
+        },
+    }
+}
+
+#[test]
+fn rows_are_sane_and_independent_of_thread_count() {
+    let s = scene("room");
+    let scenes: [&dyn Scene; 1] = [&s];
+    let sp = spec(11);
+    let strip = |rows: Vec<mtr_sim::experiment::Row>| {
+        rows.into_iter()
+            .map(|r| {
+                (
+                    r.camera,
+                    r.visibility_mean.to_bits(),
+                    r.visibility_std.to_bits(),
+                    r.distance_per_step.to_bits(),
+                    r.violations,
+                )
+            })
+            .collect::<Vec<_>>()
+    };
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| run_experiment(&scenes, &sp, &|_, _| {}).unwrap());
+    let two = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap()
+        .install(|| run_experiment(&scenes, &sp, &|_, _| {}).unwrap());
+    assert_eq!(one.len(), 3);
+    for r in &one {
+        assert!((0.0..=1.0).contains(&r.visibility_mean), "{r:?}");
+        assert!(
+            r.visibility_mean > 0.05,
+            "camera {} sees almost nothing: {r:?}",
+            r.camera
+        );
+        assert_eq!(r.violations, 0, "{r:?}");
+        assert!(r.distance_per_step <= 0.5 + 1e-6);
+        assert!(r.plan_us_median.is_finite() && r.plan_us_median > 0.0);
+    }
+    assert_eq!(strip(one), strip(two));
+}
+
+#[test]
+fn mtr_cameras_on_a_grid_scene_are_a_clear_error() {
+    let s = scene("room");
+    let scenes: [&dyn Scene; 1] = [&s];
+    let mut sp = spec(1);
+    sp.scenarios = vec![Scenario {
+        env: 0,
+        camera: CameraKind::Mtr,
+        targets: 5,
+        speed_ratio: 0.5,
+    }];
+    let e = run_experiment(&scenes, &sp, &|_, _| {})
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("room") && e.contains("mtr"), "{e}");
+}
