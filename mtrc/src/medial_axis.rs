@@ -74,8 +74,15 @@ pub struct MaParams {
     /// [Unit: world units, ≥ 0; 0 keeps every obstacle]
     pub min_obstacle: f64,
     /// Spur edges shorter than `spur_factor` × the junction's clearance are
-    /// removed. [Unit: dimensionless, ≥ 0; 0 keeps every spur]
+    /// removed. [Unit: dimensionless, ≥ 0]
     pub spur_factor: f64,
+    /// Spur edges shorter than `spur_taper` × (clearance at the junction −
+    /// clearance at the end) are removed too: their clearance shrinks at
+    /// least as fast as along the bisector of a right-angled corner (rate
+    /// 1/√2 ≈ 1/1.41), so they run into a wall step, a bump or a convex
+    /// corner that the junction sees anyway. [Unit: dimensionless, ≥ 0;
+    /// `spur_factor = spur_taper = 0` keeps every spur]
+    pub spur_taper: f64,
 }
 
 impl Default for MaParams {
@@ -95,12 +102,14 @@ pub struct MaParamsError {
 }
 
 impl MaParams {
-    /// The defaults for a given λ: `min_obstacle = λ`, `spur_factor = 1`.
+    /// The defaults for a given λ: `min_obstacle = λ`, `spur_factor = 1`,
+    /// `spur_taper = 1.5`.
     pub fn from_lambda(lambda: f64) -> MaParams {
         MaParams {
             lambda,
             min_obstacle: lambda,
             spur_factor: 1.0,
+            spur_taper: 1.5,
         }
     }
 
@@ -110,6 +119,7 @@ impl MaParams {
             ("lambda", self.lambda),
             ("min_obstacle", self.min_obstacle),
             ("spur_factor", self.spur_factor),
+            ("spur_taper", self.spur_taper),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(MaParamsError { name, value });
@@ -134,6 +144,11 @@ impl MaParams {
             } else {
                 1.0
             },
+            spur_taper: if ok(self.spur_taper) {
+                self.spur_taper
+            } else {
+                1.5
+            },
         }
     }
 }
@@ -145,10 +160,18 @@ pub struct MedialAxis {
     pub skeleton: Vec<bool>,
     /// The graph; edge `e` is supporting path π_e.
     pub graph: MedialGraph,
-    /// Skeleton cell indices of each edge in path order, from node `a`'s cell
-    /// to node `b`'s cell; `edge_cells[e][k]` is the cell whose centre is
-    /// `graph.edges[e].polyline[k]`. [Size: graph.edges.len()]
+    /// All skeleton cells of each edge in path order, from node `a`'s cell
+    /// to node `b`'s cell, consecutive cells 4-neighbours (a loop edge starts
+    /// and ends with the same cell). Cells of a junction cluster can appear
+    /// in several edges. [Size: graph.edges.len()]
     pub edge_cells: Vec<Vec<u32>>,
+    /// The cells whose centres are the polyline's vertices:
+    /// `graph.edges[e].polyline[k]` is the centre of `polyline_cells[e][k]`.
+    /// A subsequence of `edge_cells[e]` with the same first and last cell:
+    /// the corner cell of every staircase step is left out, so consecutive
+    /// vertices are 8-neighbours, and a diagonal step never crosses a
+    /// diagonal pinch (the left-out corner cell is free). [Size: graph.edges.len()]
+    pub polyline_cells: Vec<Vec<u32>>,
     /// The cell each node sits on. [Size: graph.nodes.len()]
     pub node_cells: Vec<u32>,
     /// The λ-medial ridge cells (step 2, before thinning), for pictures and
@@ -245,6 +268,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
             skeleton: vec![false; grid.blocked.len()],
             graph: MedialGraph::default(),
             edge_cells: Vec::new(),
+            polyline_cells: Vec::new(),
             node_cells: Vec::new(),
             ridge: vec![false; grid.blocked.len()],
             ignored_obstacles: 0,
@@ -339,7 +363,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
     // Step 4: spur pruning, then the final graph.
     let mut ex = extract(grid, dims, &skel, &work_df);
     for _round in 0..64 {
-        if params.spur_factor <= 0.0 {
+        if params.spur_factor <= 0.0 && params.spur_taper <= 0.0 {
             break;
         }
         let mut gdeg = vec![0u32; ex.graph.nodes.len()];
@@ -359,8 +383,10 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
             } else {
                 continue;
             };
+            let end = if j == e.a { e.b } else { e.a };
             let r_j = work_df.dist2[ex.node_cells[j as usize] as usize].sqrt() * cs;
-            if e.length < params.spur_factor * r_j {
+            let r_end = work_df.dist2[ex.node_cells[end as usize] as usize].sqrt() * cs;
+            if e.length < params.spur_factor * r_j || e.length < params.spur_taper * (r_j - r_end) {
                 cand.push((j, e.length, ei));
             }
         }
@@ -390,6 +416,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
         skeleton: skel,
         graph: ex.graph,
         edge_cells: ex.edge_cells,
+        polyline_cells: ex.polyline_cells,
         node_cells: ex.node_cells,
         ridge,
         ignored_obstacles,
@@ -562,6 +589,7 @@ fn remove_isolated(skel: &mut [bool], d: Dims) {
 struct Extracted {
     graph: MedialGraph,
     edge_cells: Vec<Vec<u32>>,
+    polyline_cells: Vec<Vec<u32>>,
     node_cells: Vec<u32>,
     /// Node id of each node cell (junction cluster cells included), else `u32::MAX`.
     node_of: Vec<u32>,
@@ -630,8 +658,7 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
 
     let mut visited = vec![false; n];
     let mut parent = vec![u32::MAX; n];
-    let mut edges: Vec<MaEdge> = Vec::new();
-    let mut edge_cells: Vec<Vec<u32>> = Vec::new();
+    let mut out = EdgeOut::default();
     // Path inside a node's cluster from `from` to `to` (BFS, fixed order).
     let mut cluster_path = |node: u32, from: u32, to: u32, node_of: &[u32]| -> Vec<u32> {
         if from == to {
@@ -669,23 +696,21 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
         path
     };
 
-    let push_edge = |a: u32,
-                     b: u32,
-                     cells: Vec<u32>,
-                     edges: &mut Vec<MaEdge>,
-                     edge_cells: &mut Vec<Vec<u32>>| {
-        let polyline: Vec<Point> = cells.iter().map(|&c| center(c)).collect();
+    let push_edge = |a: u32, b: u32, cells: Vec<u32>, out: &mut EdgeOut| {
+        let vcells = cut_corners(&cells, d.w);
+        let polyline: Vec<Point> = vcells.iter().map(|&c| center(c)).collect();
         let length = polyline
             .windows(2)
             .map(|s| ((s[1][0] - s[0][0]).powi(2) + (s[1][1] - s[0][1]).powi(2)).sqrt())
             .sum();
-        edges.push(MaEdge {
+        out.edges.push(MaEdge {
             a,
             b,
             polyline,
             length,
         });
-        edge_cells.push(cells);
+        out.edge_cells.push(cells);
+        out.polyline_cells.push(vcells);
     };
 
     for nid in 0..nodes.len() as u32 {
@@ -704,7 +729,7 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
                     if nid < m {
                         let mut cells = cluster_path(nid, rep, u, &node_of);
                         cells.extend(cluster_path(m, v as u32, node_cells[m as usize], &node_of));
-                        push_edge(nid, m, cells, &mut edges, &mut edge_cells);
+                        push_edge(nid, m, cells, &mut out);
                     }
                     continue;
                 }
@@ -735,7 +760,7 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
                 if let Some(e) = end {
                     let m = node_of[e];
                     cells.extend(cluster_path(m, e as u32, node_cells[m as usize], &node_of));
-                    push_edge(nid, m, cells, &mut edges, &mut edge_cells);
+                    push_edge(nid, m, cells, &mut out);
                 }
             }
         }
@@ -778,16 +803,50 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
         }
         if closed {
             cells.push(s as u32);
-            push_edge(id, id, cells, &mut edges, &mut edge_cells);
+            push_edge(id, id, cells, &mut out);
         }
     }
 
     Extracted {
-        graph: MedialGraph { nodes, edges },
-        edge_cells,
+        graph: MedialGraph {
+            nodes,
+            edges: out.edges,
+        },
+        edge_cells: out.edge_cells,
+        polyline_cells: out.polyline_cells,
         node_cells,
         node_of,
     }
+}
+
+/// Edges being collected by [`extract`].
+#[derive(Default)]
+struct EdgeOut {
+    edges: Vec<MaEdge>,
+    edge_cells: Vec<Vec<u32>>,
+    polyline_cells: Vec<Vec<u32>>,
+}
+
+/// The polyline vertices of a 4-connected cell chain: the corner cell of a
+/// staircase step is left out when its two chain neighbours are diagonal
+/// neighbours (that corner cell is free, so the diagonal crosses no pinch).
+fn cut_corners(cells: &[u32], w: usize) -> Vec<u32> {
+    let diag = |a: u32, b: u32| {
+        let (a, b) = (a as usize, b as usize);
+        (a % w).abs_diff(b % w) == 1 && (a / w).abs_diff(b / w) == 1
+    };
+    let mut out = Vec::with_capacity(cells.len());
+    out.push(cells[0]);
+    for k in 1..cells.len() {
+        if k + 1 < cells.len() {
+            let prev = out[out.len() - 1];
+            if diag(prev, cells[k + 1]) {
+                continue;
+            }
+        }
+        out.push(cells[k]);
+    }
+    out
 }
 
 #[cfg(test)]
@@ -979,9 +1038,9 @@ pub(crate) mod tests {
         assert_eq!(ma.edge_cells.len(), g.edges.len());
         assert_eq!(ma.node_cells.len(), g.nodes.len());
         let mut on_edge = vec![false; n];
+        assert_eq!(ma.polyline_cells.len(), g.edges.len());
         for (ei, (e, cells)) in g.edges.iter().zip(&ma.edge_cells).enumerate() {
-            assert_eq!(e.polyline.len(), cells.len());
-            assert!(cells.len() >= 2, "edge {ei} has fewer than two vertices");
+            assert!(cells.len() >= 2, "edge {ei} has fewer than two cells");
             assert_eq!(
                 cells[0], ma.node_cells[e.a as usize],
                 "edge {ei} does not start at node a"
@@ -991,20 +1050,16 @@ pub(crate) mod tests {
                 ma.node_cells[e.b as usize],
                 "edge {ei} does not end at node b"
             );
-            let mut len = 0.0;
             for (k, &c) in cells.iter().enumerate() {
                 assert!(ma.skeleton[c as usize], "edge {ei} leaves the skeleton");
                 on_edge[c as usize] = true;
-                let (cc, rr) = grid.coords(c as usize);
-                assert_eq!(e.polyline[k], grid.center(cc, rr));
                 if k > 0 {
+                    let (cc, rr) = grid.coords(c as usize);
                     let (pc, pr) = grid.coords(cells[k - 1] as usize);
                     let step = (pc as i64 - cc as i64).abs() + (pr as i64 - rr as i64).abs();
-                    assert_eq!(step, 1, "edge {ei} jumps at vertex {k}");
-                    len += grid.cell_size;
+                    assert_eq!(step, 1, "edge {ei} cells jump at {k}");
                 }
             }
-            assert!((e.length - len).abs() < 1e-9);
             if e.a != e.b {
                 // An open edge never repeats a cell.
                 let mut s = cells.clone();
@@ -1012,6 +1067,40 @@ pub(crate) mod tests {
                 s.dedup();
                 assert_eq!(s.len(), cells.len(), "edge {ei} repeats a cell");
             }
+            // The polyline: vertices at the centres of a subsequence of the
+            // edge's cells, same ends, 8-neighbour steps, no pinch crossed.
+            let vc = &ma.polyline_cells[ei];
+            assert_eq!(e.polyline.len(), vc.len());
+            assert!(vc.len() >= 2);
+            assert_eq!(vc[0], cells[0]);
+            assert_eq!(vc.last(), cells.last());
+            let mut it = cells.iter();
+            for &v in vc {
+                assert!(
+                    it.any(|&c| c == v),
+                    "edge {ei}: polyline cells not a subsequence"
+                );
+            }
+            let mut len = 0.0;
+            for (k, &c) in vc.iter().enumerate() {
+                let (cc, rr) = grid.coords(c as usize);
+                assert_eq!(e.polyline[k], grid.center(cc, rr));
+                if k > 0 {
+                    let (pc, pr) = grid.coords(vc[k - 1] as usize);
+                    let (dc, dr) = (pc.abs_diff(cc), pr.abs_diff(rr));
+                    assert!(
+                        dc <= 1 && dr <= 1 && dc + dr >= 1,
+                        "edge {ei} polyline jumps at {k}"
+                    );
+                    if dc == 1 && dr == 1 {
+                        let pinch = grid.is_blocked(pc as i64, rr as i64)
+                            && grid.is_blocked(cc as i64, pr as i64);
+                        assert!(!pinch, "edge {ei} crosses a diagonal pinch at {k}");
+                    }
+                    len += ((dc * dc + dr * dr) as f64).sqrt() * grid.cell_size;
+                }
+            }
+            assert!((e.length - len).abs() < 1e-9);
         }
         for (i, &on) in on_edge.iter().enumerate() {
             assert!(!ma.skeleton[i] || on, "skeleton cell {i} is on no edge");
@@ -1182,6 +1271,7 @@ pub(crate) mod tests {
             lambda: f64::NAN,
             min_obstacle: -1.0,
             spur_factor: f64::INFINITY,
+            spur_taper: -0.5,
         };
         assert!(bad.validate().is_err());
         assert_eq!(medial_axis(&g, &df, &bad), medial_axis(&g, &df, &p));

@@ -1,0 +1,176 @@
+//! Debug picture and timing of the distance transform and approximate medial
+//! axis of Moving AI `.map` files (a tiny reader of its own, so that it does
+//! not depend on the other readers).
+//!
+//! ```text
+//! cargo run --release -p mtrc --example ma_debug -- [--lambda L] [--runs N] [--scale S] [--png OUT.png] MAP...
+//! ```
+//! For each map it prints cells, free cells, graph size and the median
+//! time of `distance_transform` and `medial_axis` over N runs; with `--png`
+//! (one map) it writes a picture: obstacles dark grey, free space white,
+//! λ-ridge light blue, skeleton red, junction nodes green, end nodes blue,
+//! loop nodes magenta. `--scale S` first scales the map up S× (each cell
+//! becomes S×S cells, λ scaled too) to measure how time grows.
+
+use mtrc::distance::distance_transform;
+use mtrc::map::Grid;
+use mtrc::medial_axis::{MaParams, medial_axis};
+use mtrc::model::NodeKind;
+use std::time::{Duration, Instant};
+
+fn read_movingai(path: &str) -> Result<Grid, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+    let mut lines = text.lines();
+    let (mut w, mut h) = (0u32, 0u32);
+    for line in lines.by_ref() {
+        let mut it = line.split_whitespace();
+        match (it.next(), it.next()) {
+            (Some("height"), Some(v)) => {
+                h = v.parse().map_err(|_| format!("{path}: bad height"))?
+            }
+            (Some("width"), Some(v)) => w = v.parse().map_err(|_| format!("{path}: bad width"))?,
+            (Some("map"), None) => break,
+            _ => {}
+        }
+    }
+    let mut g = Grid::new_free(w, h, 1.0, [0.0, 0.0]);
+    for (r, line) in lines.take(h as usize).enumerate() {
+        for (c, ch) in line.bytes().take(w as usize).enumerate() {
+            g.blocked[r * w as usize + c] = !matches!(ch, b'.' | b'G' | b'S');
+        }
+    }
+    Ok(g)
+}
+
+fn scale_grid(g: &Grid, s: u32) -> Grid {
+    let mut out = Grid::new_free(g.width * s, g.height * s, 1.0, [0.0, 0.0]);
+    for r in 0..out.height {
+        for c in 0..out.width {
+            let i = out.index(c, r);
+            out.blocked[i] = g.blocked[g.index(c / s, r / s)];
+        }
+    }
+    out
+}
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+fn write_png(path: &str, g: &Grid, ma: &mtrc::medial_axis::MedialAxis) -> Result<(), String> {
+    let px = if g.width.max(g.height) <= 200 { 4 } else { 2 };
+    let (w, h) = (g.width * px, g.height * px);
+    let mut img = vec![255u8; (w * h * 3) as usize];
+    let put = |c: u32, r: u32, rgb: [u8; 3], img: &mut Vec<u8>| {
+        for dy in 0..px {
+            for dx in 0..px {
+                let o = (((r * px + dy) * w + c * px + dx) * 3) as usize;
+                img[o..o + 3].copy_from_slice(&rgb);
+            }
+        }
+    };
+    for i in 0..g.len() {
+        let (c, r) = g.coords(i);
+        let rgb = if g.blocked[i] {
+            [70, 70, 70]
+        } else if ma.skeleton[i] {
+            [220, 30, 30]
+        } else if ma.ridge[i] {
+            [170, 200, 255]
+        } else {
+            [255, 255, 255]
+        };
+        put(c, r, rgb, &mut img);
+    }
+    for (k, node) in ma.graph.nodes.iter().enumerate() {
+        let (c, r) = g.coords(ma.node_cells[k] as usize);
+        let rgb = match node.kind {
+            NodeKind::Junction => [0, 170, 0],
+            NodeKind::End => [0, 60, 255],
+            NodeKind::Loop => [220, 0, 220],
+        };
+        for dr in -1i64..=1 {
+            for dc in -1i64..=1 {
+                let (cc, rr) = (c as i64 + dc, r as i64 + dr);
+                if cc >= 0 && rr >= 0 && cc < g.width as i64 && rr < g.height as i64 {
+                    put(cc as u32, rr as u32, rgb, &mut img);
+                }
+            }
+        }
+    }
+    let file = std::fs::File::create(path).map_err(|e| format!("{path}: {e}"))?;
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut wr = enc.write_header().map_err(|e| format!("{path}: {e}"))?;
+    wr.write_image_data(&img)
+        .map_err(|e| format!("{path}: {e}"))?;
+    Ok(())
+}
+
+fn main() -> Result<(), String> {
+    let mut args = std::env::args().skip(1);
+    let (mut lambda, mut runs, mut scale, mut png_out, mut maps) =
+        (2.0f64, 1usize, 1u32, None, Vec::new());
+    while let Some(a) = args.next() {
+        let mut val = |name: &str| args.next().ok_or(format!("{name} needs a value"));
+        match a.as_str() {
+            "--lambda" => lambda = val("--lambda")?.parse().map_err(|_| "bad --lambda")?,
+            "--runs" => runs = val("--runs")?.parse().map_err(|_| "bad --runs")?,
+            "--scale" => scale = val("--scale")?.parse().map_err(|_| "bad --scale")?,
+            "--png" => png_out = Some(val("--png")?),
+            _ => maps.push(a),
+        }
+    }
+    if maps.is_empty() {
+        return Err(
+            "usage: ma_debug [--lambda L] [--runs N] [--scale S] [--png OUT.png] MAP...".into(),
+        );
+    }
+    println!("map\tcells\tfree\tnodes\tedges\tignored\tedt_ms\tma_ms");
+    for path in &maps {
+        let mut g = read_movingai(path)?;
+        if scale > 1 {
+            g = scale_grid(&g, scale);
+        }
+        let params = MaParams::from_lambda(lambda * scale as f64);
+        let (mut t_edt, mut t_ma) = (Vec::new(), Vec::new());
+        let mut last = None;
+        for _ in 0..runs.max(1) {
+            let t0 = Instant::now();
+            let df = distance_transform(&g);
+            let t1 = Instant::now();
+            let ma = medial_axis(&g, &df, &params);
+            let t2 = Instant::now();
+            t_edt.push(t1 - t0);
+            t_ma.push(t2 - t1);
+            last = Some(ma);
+        }
+        let ma = last.ok_or("no run")?;
+        let name = std::path::Path::new(path)
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        println!(
+            "{}\t{}\t{}\t{}\t{}\t{}\t{:.2}\t{:.2}",
+            name,
+            g.len(),
+            g.free_count(),
+            ma.graph.nodes.len(),
+            ma.graph.edges.len(),
+            ma.ignored_obstacles,
+            median(t_edt).as_secs_f64() * 1e3,
+            median(t_ma).as_secs_f64() * 1e3
+        );
+        if let Some(out) = &png_out {
+            let out = if maps.len() > 1 {
+                format!("{}-{}.png", out.trim_end_matches(".png"), name)
+            } else {
+                out.clone()
+            };
+            write_png(&out, &g, &ma)?;
+        }
+    }
+    Ok(())
+}
