@@ -10,6 +10,7 @@ pub mod fsutil;
 pub mod map;
 pub mod medial_axis;
 pub mod model;
+pub mod mtrfile;
 pub mod raster;
 pub mod read;
 pub mod render;
