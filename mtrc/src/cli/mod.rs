@@ -66,7 +66,6 @@ pub enum Command {
     Demo(demo::Args),
 }
 
-#[allow(dead_code)] // shared helper; used as the subcommands land
 /// Output settings shared by every subcommand.
 #[derive(Clone, Copy, Debug)]
 pub struct Ui {
@@ -76,7 +75,6 @@ pub struct Ui {
     pub verbose: bool,
 }
 
-#[allow(dead_code)] // shared helper; used as the subcommands land
 impl Ui {
     /// Prints a detail line to stderr, only with `--verbose`.
     pub fn note(&self, msg: impl core::fmt::Display) {
@@ -92,7 +90,6 @@ impl Ui {
     }
 }
 
-#[allow(dead_code)] // shared helper; used as the subcommands land
 /// A progress bar of `len` steps labelled `msg`, drawn on stderr; hidden when
 /// `--quiet` or when stderr is not a terminal (so logs and tests stay clean).
 /// Call `.inc(n)` / `.set_position(n)`, then `.finish_and_clear()`.
@@ -111,14 +108,63 @@ pub fn progress(ui: Ui, len: u64, msg: &str) -> indicatif::ProgressBar {
     bar
 }
 
-#[allow(dead_code)] // shared helper; used as the subcommands land
+/// How to read a map file: the options every map-reading subcommand takes
+/// (`#[command(flatten)] pub map: super::MapArgs`).
+#[derive(clap::Args, Debug, Clone)]
+pub struct MapArgs {
+    /// Cell size for rasterizing polygon maps, or the world size of one
+    /// character / pixel of grid and bitmap maps [default: 1].
+    #[arg(long, value_name = "UNITS")]
+    pub cell_size: Option<f64>,
+    /// Bitmaps: grey level 0-255 that separates obstacle from free.
+    #[arg(long, default_value_t = 128, value_name = "0-255")]
+    pub threshold: u8,
+    /// Bitmaps: which side of the threshold is obstacle.
+    #[arg(long, value_enum, default_value_t = ObstacleSide::Dark)]
+    pub obstacle: ObstacleSide,
+    /// Force the input format instead of guessing it from the extension.
+    #[arg(long, value_name = "FORMAT", value_parser = parse_format)]
+    pub format: Option<mtrc::read::Format>,
+}
+
+/// Which bitmap pixels are obstacles.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ObstacleSide {
+    /// Pixels darker than the threshold.
+    Dark,
+    /// Pixels at least as light as the threshold.
+    Light,
+}
+
+fn parse_format(s: &str) -> Result<mtrc::read::Format, String> {
+    mtrc::read::Format::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = mtrc::read::Format::ALL.iter().map(|f| f.name()).collect();
+        format!("expected one of {}", names.join(", "))
+    })
+}
+
+impl MapArgs {
+    /// The reader options these flags ask for.
+    pub fn read_options(&self) -> mtrc::read::ReadOptions {
+        mtrc::read::ReadOptions {
+            cell_size: self.cell_size,
+            threshold: self.threshold,
+            obstacle_dark: self.obstacle == ObstacleSide::Dark,
+            format: self.format,
+        }
+    }
+    /// Reads a map; errors are bad input (exit status 2).
+    pub fn read(&self, path: &std::path::Path) -> anyhow::Result<mtrc::map::Map> {
+        mtrc::read::read_map(path, &self.read_options()).map_err(bad_input)
+    }
+}
+
 /// Marks an error as bad input (exit status 2). The marker is not printed.
 /// Use as `read_map(p, &o).map_err(bad_input)?`.
 pub fn bad_input(e: impl Into<anyhow::Error>) -> anyhow::Error {
     e.into().context(BadInput)
 }
 
-#[allow(dead_code)] // shared helper; used as the subcommands land
 /// Writes an output file atomically; a failure names the file.
 pub fn write_output(path: &std::path::Path, bytes: &[u8]) -> anyhow::Result<()> {
     mtrc::fsutil::write_atomic(path, bytes)

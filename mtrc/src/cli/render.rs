@@ -1,9 +1,185 @@
-//! `mtrc render` (being built).
-use super::Ui;
+//! `mtrc render INPUT -o OUT.png|svg [--layer L] [--mtr ID]`: draws a map
+//! or a compiled `.mtr` file (see `mtrc::render` for what each layer shows).
+//!
+//! A `.mtr` input is decoded with `mtrc::mtrfile::decode`; it holds the grid
+//! and the MTRs but no medial-axis graph or polygons, so it draws the
+//! `map`, `grid`, `mtr` and `overview` layers. A map input draws `map` and
+//! `grid` directly and computes the `ma` layer in memory (distance transform
+//! and medial axis, `--lambda`). The output format follows the extension
+//! of `-o`; the file is written atomically.
+use super::{MapArgs, Ui, bad_input, write_output};
+use anyhow::Context as _;
+use mtrc::render::{Layer, RenderOptions, Scene, render};
+use std::path::PathBuf;
+use std::time::Instant;
 
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+#[command(after_help = "\\
+Examples:
+  mtrc render maps/islands.geojson -o islands.png
+  mtrc render maps/external/arena.map --layer grid -o arena.svg
+  mtrc render maps/rss.geojson --layer ma -o rss-ma.png
+  mtrc render rss.mtr --layer overview -o rss-overview.png
+  mtrc render rss.mtr --layer mtr --mtr 4 -o rss-mtr4.svg")]
+pub struct Args {
+    /// A map file (.map .png .pgm .ppm .pbm .geojson .json .poly .obj) or a compiled .mtr file.
+    pub input: PathBuf,
+    /// Output picture; .png or .svg.
+    #[arg(short, long, value_name = "OUT")]
+    pub output: PathBuf,
+    /// What to draw.
+    #[arg(long, value_enum, default_value_t = LayerArg::Map)]
+    pub layer: LayerArg,
+    /// The MTR to draw with `--layer mtr` [default: 0].
+    #[arg(long, value_name = "ID")]
+    pub mtr: Option<u32>,
+    /// Longer side of the map area in pixels (cells are at most 32 px).
+    #[arg(long, default_value_t = 900, value_name = "PX")]
+    pub size: u32,
+    /// Medial-axis pruning parameter λ for `--layer ma` on a map file.
+    #[arg(long, default_value_t = 2.0, value_name = "UNITS")]
+    pub lambda: f64,
+    #[command(flatten)]
+    pub map: MapArgs,
+}
 
-pub fn run(_args: Args, _ui: Ui) -> anyhow::Result<()> {
-    anyhow::bail!("`mtrc render` is not built yet")
+/// `--layer` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LayerArg {
+    /// Free and blocked cells, polygon outlines.
+    Map,
+    /// The map with grid lines and cell numbers.
+    Grid,
+    /// The medial-axis graph.
+    Ma,
+    /// One MTR (--mtr) with its supporting path, cells coloured by (s, t).
+    Mtr,
+    /// All MTRs: cells shaded by coverage, uncovered cells highlighted.
+    Overview,
+}
+
+impl From<LayerArg> for Layer {
+    fn from(l: LayerArg) -> Layer {
+        match l {
+            LayerArg::Map => Layer::Map,
+            LayerArg::Grid => Layer::Grid,
+            LayerArg::Ma => Layer::Ma,
+            LayerArg::Mtr => Layer::Mtr,
+            LayerArg::Overview => Layer::Overview,
+        }
+    }
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Out {
+    Png,
+    Svg,
+}
+
+pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let ext = args
+        .output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let out = match ext.as_deref() {
+        Some("png") => Out::Png,
+        Some("svg") => Out::Svg,
+        _ => {
+            return Err(bad_input(anyhow::anyhow!(
+                "{}: expected an output file ending in .png or .svg",
+                args.output.display()
+            )));
+        }
+    };
+    if args.size < 16 || args.size > 16384 {
+        return Err(bad_input(anyhow::anyhow!(
+            "--size: expected 16..16384 pixels, found {}",
+            args.size
+        )));
+    }
+    let layer: Layer = args.layer.into();
+    let opts = RenderOptions {
+        layer,
+        mtr: args.mtr,
+        max_px: args.size,
+    };
+    let is_mtr = args
+        .input
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mtr"));
+    let canvas = if is_mtr {
+        let bytes = std::fs::read(&args.input)
+            .with_context(|| format!("{}: cannot read", args.input.display()))
+            .map_err(bad_input)?;
+        let c = mtrc::mtrfile::decode(&bytes)
+            .with_context(|| format!("{}", args.input.display()))
+            .map_err(bad_input)?;
+        let scene = Scene {
+            name: &c.name,
+            grid: &c.grid,
+            polygons: None,
+            graph: Some(&c.graph),
+            mtrs: &c.mtrs,
+        };
+        render(&scene, &opts)
+            .with_context(|| format!("{}", args.input.display()))
+            .map_err(bad_input)?
+    } else {
+        let map = args.map.read(&args.input)?;
+        ui.note(format_args!(
+            "read {}: {}x{} cells, {} free",
+            args.input.display(),
+            map.grid.width,
+            map.grid.height,
+            map.grid.free_count()
+        ));
+        let graph = match layer {
+            Layer::Ma => {
+                let params = mtrc::medial_axis::MaParams::from_lambda(args.lambda);
+                params.validate().map_err(bad_input)?;
+                let bar = super::progress(ui, 2, "medial axis");
+                let df = mtrc::distance::distance_transform(&map.grid);
+                bar.inc(1);
+                let ma = mtrc::medial_axis::medial_axis(&map.grid, &df, &params);
+                bar.finish_and_clear();
+                Some(ma.graph)
+            }
+            Layer::Mtr | Layer::Overview => {
+                return Err(bad_input(anyhow::anyhow!(
+                    "{}: layer '{}' needs MTRs; compile the map first (`mtrc compile {} -o OUT.mtr`) and render the .mtr file",
+                    args.input.display(),
+                    layer.name(),
+                    args.input.display()
+                )));
+            }
+            Layer::Map | Layer::Grid => None,
+        };
+        let scene = Scene {
+            name: &map.name,
+            grid: &map.grid,
+            polygons: map.polygons.as_ref(),
+            graph: graph.as_ref(),
+            mtrs: &[],
+        };
+        render(&scene, &opts)
+            .with_context(|| format!("{}", args.input.display()))
+            .map_err(bad_input)?
+    };
+    let bytes = match out {
+        Out::Png => canvas.to_png(),
+        Out::Svg => canvas.to_svg().into_bytes(),
+    };
+    write_output(&args.output, &bytes)?;
+    ui.summary(format_args!(
+        "Rendered {} ({} layer) to {} ({}x{} px) in {:.2}s",
+        args.input.display(),
+        layer.name(),
+        args.output.display(),
+        canvas.width,
+        canvas.height,
+        start.elapsed().as_secs_f64()
+    ));
+    Ok(())
 }

@@ -50,18 +50,50 @@ impl Rgba {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
     /// Axis-aligned filled rectangle.
-    Rect { x: f64, y: f64, w: f64, h: f64, fill: Rgba },
+    Rect {
+        x: f64,
+        y: f64,
+        w: f64,
+        h: f64,
+        fill: Rgba,
+    },
     /// Polygon with holes (even–odd), optionally filled and/or outlined.
-    Path { rings: Vec<Vec<[f64; 2]>>, fill: Option<Rgba>, stroke: Option<(Rgba, f64)> },
+    Path {
+        rings: Vec<Vec<[f64; 2]>>,
+        fill: Option<Rgba>,
+        stroke: Option<(Rgba, f64)>,
+    },
     /// Open polyline.
-    Line { pts: Vec<[f64; 2]>, color: Rgba, width: f64 },
+    Line {
+        pts: Vec<[f64; 2]>,
+        color: Rgba,
+        width: f64,
+    },
     /// Circle.
-    Circle { c: [f64; 2], r: f64, fill: Rgba, stroke: Option<(Rgba, f64)> },
+    Circle {
+        c: [f64; 2],
+        r: f64,
+        fill: Rgba,
+        stroke: Option<(Rgba, f64)>,
+    },
     /// Text with its top-left corner at `pos`; glyphs are `8·scale` px square.
-    Text { pos: [f64; 2], scale: u32, color: Rgba, text: String },
+    Text {
+        pos: [f64; 2],
+        scale: u32,
+        color: Rgba,
+        text: String,
+    },
     /// A raster of `cols × rows` colours stretched over a rectangle,
     /// sampled nearest-neighbour (used for the grid cells).
-    Image { x: f64, y: f64, w: f64, h: f64, cols: u32, rows: u32, pixels: Vec<Rgba> },
+    Image {
+        x: f64,
+        y: f64,
+        w: f64,
+        h: f64,
+        cols: u32,
+        rows: u32,
+        pixels: Vec<Rgba>,
+    },
 }
 
 /// A picture: size, background and a display list.
@@ -85,7 +117,12 @@ pub fn text_width(text: &str, scale: u32) -> f64 {
 impl Canvas {
     /// An empty canvas.
     pub fn new(width: u32, height: u32, background: Rgba) -> Canvas {
-        Canvas { width, height, background, shapes: Vec::new() }
+        Canvas {
+            width,
+            height,
+            background,
+            shapes: Vec::new(),
+        }
     }
     /// Adds a shape.
     pub fn push(&mut self, s: Shape) {
@@ -93,7 +130,12 @@ impl Canvas {
     }
     /// Adds text.
     pub fn text(&mut self, x: f64, y: f64, scale: u32, color: Rgba, text: impl Into<String>) {
-        self.push(Shape::Text { pos: [x, y], scale, color, text: text.into() });
+        self.push(Shape::Text {
+            pos: [x, y],
+            scale,
+            color,
+            text: text.into(),
+        });
     }
 
     /// The picture as an SVG document.
@@ -105,19 +147,50 @@ impl Canvas {
             w = self.width,
             h = self.height
         );
-        let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="{}"/>"#, self.background.hex());
-        let op = |c: Rgba| if c.3 == 255 { String::new() } else { format!(r#" fill-opacity="{:.3}""#, c.3 as f64 / 255.0) };
-        let sop = |c: Rgba| if c.3 == 255 { String::new() } else { format!(r#" stroke-opacity="{:.3}""#, c.3 as f64 / 255.0) };
+        let _ = writeln!(
+            s,
+            r#"<rect width="100%" height="100%" fill="{}"/>"#,
+            self.background.hex()
+        );
+        let op = |c: Rgba| {
+            if c.3 == 255 {
+                String::new()
+            } else {
+                format!(r#" fill-opacity="{:.3}""#, c.3 as f64 / 255.0)
+            }
+        };
+        let sop = |c: Rgba| {
+            if c.3 == 255 {
+                String::new()
+            } else {
+                format!(r#" stroke-opacity="{:.3}""#, c.3 as f64 / 255.0)
+            }
+        };
         for sh in &self.shapes {
             match sh {
                 Shape::Rect { x, y, w, h, fill } => {
-                    let _ = writeln!(s, r#"<rect x="{x:.2}" y="{y:.2}" width="{w:.2}" height="{h:.2}" fill="{}"{}/>"#, fill.hex(), op(*fill));
+                    let _ = writeln!(
+                        s,
+                        r#"<rect x="{x:.2}" y="{y:.2}" width="{w:.2}" height="{h:.2}" fill="{}"{}/>"#,
+                        fill.hex(),
+                        op(*fill)
+                    );
                 }
-                Shape::Path { rings, fill, stroke } => {
+                Shape::Path {
+                    rings,
+                    fill,
+                    stroke,
+                } => {
                     let mut d = String::new();
                     for r in rings {
                         for (i, p) in r.iter().enumerate() {
-                            let _ = write!(d, "{}{:.2} {:.2} ", if i == 0 { "M" } else { "L" }, p[0], p[1]);
+                            let _ = write!(
+                                d,
+                                "{}{:.2} {:.2} ",
+                                if i == 0 { "M" } else { "L" },
+                                p[0],
+                                p[1]
+                            );
                         }
                         d.push_str("Z ");
                     }
@@ -126,10 +199,18 @@ impl Canvas {
                         None => "fill=\"none\"".into(),
                     };
                     let st = match stroke {
-                        Some((c, w)) => format!(r#" stroke="{}" stroke-width="{w:.2}" stroke-linejoin="round"{}"#, c.hex(), sop(*c)),
+                        Some((c, w)) => format!(
+                            r#" stroke="{}" stroke-width="{w:.2}" stroke-linejoin="round"{}"#,
+                            c.hex(),
+                            sop(*c)
+                        ),
                         None => String::new(),
                     };
-                    let _ = writeln!(s, r#"<path d="{}" fill-rule="evenodd" {f}{st}/>"#, d.trim_end());
+                    let _ = writeln!(
+                        s,
+                        r#"<path d="{}" fill-rule="evenodd" {f}{st}/>"#,
+                        d.trim_end()
+                    );
                 }
                 Shape::Line { pts, color, width } => {
                     let mut p = String::new();
@@ -149,11 +230,26 @@ impl Canvas {
                         Some((sc, w)) => format!(r#" stroke="{}" stroke-width="{w:.2}""#, sc.hex()),
                         None => String::new(),
                     };
-                    let _ = writeln!(s, r#"<circle cx="{:.2}" cy="{:.2}" r="{r:.2}" fill="{}"{}{st}/>"#, c[0], c[1], fill.hex(), op(*fill));
+                    let _ = writeln!(
+                        s,
+                        r#"<circle cx="{:.2}" cy="{:.2}" r="{r:.2}" fill="{}"{}{st}/>"#,
+                        c[0],
+                        c[1],
+                        fill.hex(),
+                        op(*fill)
+                    );
                 }
-                Shape::Text { pos, scale, color, text } => {
+                Shape::Text {
+                    pos,
+                    scale,
+                    color,
+                    text,
+                } => {
                     let size = 8.0 * *scale as f64;
-                    let esc = text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+                    let esc = text
+                        .replace('&', "&amp;")
+                        .replace('<', "&lt;")
+                        .replace('>', "&gt;");
                     let _ = writeln!(
                         s,
                         r#"<text x="{:.2}" y="{:.2}" font-family="monospace" font-size="{:.1}" textLength="{:.1}" lengthAdjust="spacingAndGlyphs" fill="{}">{esc}</text>"#,
@@ -164,8 +260,23 @@ impl Canvas {
                         color.hex()
                     );
                 }
-                Shape::Image { x, y, w, h, cols, rows, pixels } => {
-                    let png = encode_png(*cols, *rows, &pixels.iter().flat_map(|c| [c.0, c.1, c.2, c.3]).collect::<Vec<u8>>());
+                Shape::Image {
+                    x,
+                    y,
+                    w,
+                    h,
+                    cols,
+                    rows,
+                    pixels,
+                } => {
+                    let png = encode_png(
+                        *cols,
+                        *rows,
+                        &pixels
+                            .iter()
+                            .flat_map(|c| [c.0, c.1, c.2, c.3])
+                            .collect::<Vec<u8>>(),
+                    );
                     let _ = writeln!(
                         s,
                         r#"<image x="{x:.2}" y="{y:.2}" width="{w:.2}" height="{h:.2}" preserveAspectRatio="none" style="image-rendering:pixelated;image-rendering:crisp-edges" href="data:image/png;base64,{}"/>"#,
@@ -183,10 +294,15 @@ impl Canvas {
         let mut px = Pixmap::new(self.width, self.height, self.background);
         for sh in &self.shapes {
             match sh {
-                Shape::Rect { x, y, w, h, fill } => {
-                    px.fill_rings(&[vec![[*x, *y], [x + w, *y], [x + w, y + h], [*x, y + h]]], *fill)
-                }
-                Shape::Path { rings, fill, stroke } => {
+                Shape::Rect { x, y, w, h, fill } => px.fill_rings(
+                    &[vec![[*x, *y], [x + w, *y], [x + w, y + h], [*x, y + h]]],
+                    *fill,
+                ),
+                Shape::Path {
+                    rings,
+                    fill,
+                    stroke,
+                } => {
                     if let Some(c) = fill {
                         px.fill_rings(rings, *c);
                     }
@@ -209,8 +325,21 @@ impl Canvas {
                         px.stroke(&ring, *sc, *w);
                     }
                 }
-                Shape::Text { pos, scale, color, text } => px.text(*pos, *scale, *color, text),
-                Shape::Image { x, y, w, h, cols, rows, pixels } => px.image([*x, *y, *w, *h], *cols, *rows, pixels),
+                Shape::Text {
+                    pos,
+                    scale,
+                    color,
+                    text,
+                } => px.text(*pos, *scale, *color, text),
+                Shape::Image {
+                    x,
+                    y,
+                    w,
+                    h,
+                    cols,
+                    rows,
+                    pixels,
+                } => px.image([*x, *y, *w, *h], *cols, *rows, pixels),
             }
         }
         let bytes: Vec<u8> = px
@@ -246,7 +375,9 @@ pub fn encode_png(w: u32, h: u32, rgba: &[u8]) -> Vec<u8> {
         e.set_compression(png::Compression::Balanced);
         // Encoding into memory only fails on a size mismatch, which the
         // callers rule out; an empty Vec is returned rather than panicking.
-        let ok = e.write_header().and_then(|mut wr| wr.write_image_data(rgba));
+        let ok = e
+            .write_header()
+            .and_then(|mut wr| wr.write_image_data(rgba));
         if ok.is_err() {
             return Vec::new();
         }
@@ -263,8 +394,16 @@ pub fn base64(bytes: &[u8]) -> String {
         let n = (b[0] as u32) << 16 | (b[1] as u32) << 8 | b[2] as u32;
         s.push(T[(n >> 18) as usize & 63] as char);
         s.push(T[(n >> 12) as usize & 63] as char);
-        s.push(if ch.len() > 1 { T[(n >> 6) as usize & 63] as char } else { '=' });
-        s.push(if ch.len() > 2 { T[n as usize & 63] as char } else { '=' });
+        s.push(if ch.len() > 1 {
+            T[(n >> 6) as usize & 63] as char
+        } else {
+            '='
+        });
+        s.push(if ch.len() > 2 {
+            T[n as usize & 63] as char
+        } else {
+            '='
+        });
     }
     s
 }
@@ -280,8 +419,16 @@ const SUB: usize = 4;
 
 impl Pixmap {
     fn new(w: u32, h: u32, bg: Rgba) -> Pixmap {
-        let c = [bg.0 as f32 / 255.0, bg.1 as f32 / 255.0, bg.2 as f32 / 255.0];
-        Pixmap { w, h, data: vec![c; w as usize * h as usize] }
+        let c = [
+            bg.0 as f32 / 255.0,
+            bg.1 as f32 / 255.0,
+            bg.2 as f32 / 255.0,
+        ];
+        Pixmap {
+            w,
+            h,
+            data: vec![c; w as usize * h as usize],
+        }
     }
 
     fn blend(&mut self, x: usize, y: usize, c: Rgba, cover: f32) {
@@ -384,7 +531,15 @@ impl Pixmap {
                 continue;
             }
             let (nx, ny) = (-dy / len * hw, dx / len * hw);
-            self.fill_rings(&[vec![[a[0] + nx, a[1] + ny], [b[0] + nx, b[1] + ny], [b[0] - nx, b[1] - ny], [a[0] - nx, a[1] - ny]]], c);
+            self.fill_rings(
+                &[vec![
+                    [a[0] + nx, a[1] + ny],
+                    [b[0] + nx, b[1] + ny],
+                    [b[0] - nx, b[1] - ny],
+                    [a[0] - nx, a[1] - ny],
+                ]],
+                c,
+            );
         }
         if width >= 2.5 {
             for p in pts.iter().skip(1).take(pts.len().saturating_sub(2)) {
@@ -398,7 +553,11 @@ impl Pixmap {
         let (x0, y0) = (pos[0].round() as i64, pos[1].round() as i64);
         for (i, ch) in text.chars().enumerate() {
             let code = ch as usize;
-            let glyph = if code < 128 { font8x8::legacy::BASIC_LEGACY[code] } else { font8x8::legacy::BASIC_LEGACY[b'?' as usize] };
+            let glyph = if code < 128 {
+                font8x8::legacy::BASIC_LEGACY[code]
+            } else {
+                font8x8::legacy::BASIC_LEGACY[b'?' as usize]
+            };
             for (row, bits) in glyph.iter().enumerate() {
                 for col in 0..8 {
                     if bits >> col & 1 == 0 {
@@ -419,7 +578,12 @@ impl Pixmap {
     }
 
     fn image(&mut self, r: [f64; 4], cols: u32, rows: u32, pixels: &[Rgba]) {
-        if cols == 0 || rows == 0 || pixels.len() != cols as usize * rows as usize || r[2] <= 0.0 || r[3] <= 0.0 {
+        if cols == 0
+            || rows == 0
+            || pixels.len() != cols as usize * rows as usize
+            || r[2] <= 0.0
+            || r[3] <= 0.0
+        {
             return;
         }
         let px0 = r[0].floor().max(0.0) as usize;
@@ -460,7 +624,11 @@ mod tests {
         let mut c = Canvas::new(20, 20, Rgba::rgb(255, 255, 255));
         let outer = vec![[2.0, 2.0], [12.0, 2.0], [12.0, 12.0], [2.0, 12.0]];
         let hole = vec![[4.0, 4.0], [6.0, 4.0], [6.0, 6.0], [4.0, 6.0]];
-        c.push(Shape::Path { rings: vec![outer, hole], fill: Some(Rgba::rgb(0, 0, 0)), stroke: None });
+        c.push(Shape::Path {
+            rings: vec![outer, hole],
+            fill: Some(Rgba::rgb(0, 0, 0)),
+            stroke: None,
+        });
         let (w, h, px) = decode(&c.to_png());
         assert_eq!((w, h), (20, 20));
         let black = px.chunks(4).filter(|p| p[0] == 0).count();
@@ -471,7 +639,13 @@ mod tests {
     #[test]
     fn half_covered_pixel_is_grey_and_text_draws() {
         let mut c = Canvas::new(4, 1, Rgba::rgb(255, 255, 255));
-        c.push(Shape::Rect { x: 0.0, y: 0.0, w: 1.5, h: 1.0, fill: Rgba::rgb(0, 0, 0) });
+        c.push(Shape::Rect {
+            x: 0.0,
+            y: 0.0,
+            w: 1.5,
+            h: 1.0,
+            fill: Rgba::rgb(0, 0, 0),
+        });
         let (_, _, px) = decode(&c.to_png());
         assert_eq!(px[0], 0);
         assert!((126..=129).contains(&px[4]), "{}", px[4]);

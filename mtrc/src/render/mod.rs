@@ -69,7 +69,11 @@ pub struct RenderOptions {
 
 impl Default for RenderOptions {
     fn default() -> Self {
-        RenderOptions { layer: Layer::Map, mtr: None, max_px: 900 }
+        RenderOptions {
+            layer: Layer::Map,
+            mtr: None,
+            max_px: 900,
+        }
     }
 }
 
@@ -128,12 +132,20 @@ const UNCOVERED: Rgba = Rgba::rgb(255, 0, 170);
 
 /// Colour of an MTR cell with interval (s, t): hue by s, lightness by t.
 pub fn st_color(s: f64, t: f64) -> Rgba {
-    Rgba::hsl(270.0 * s.clamp(0.0, 1.0), 0.9, 0.28 + 0.47 * t.clamp(0.0, 1.0))
+    Rgba::hsl(
+        270.0 * s.clamp(0.0, 1.0),
+        0.9,
+        0.28 + 0.47 * t.clamp(0.0, 1.0),
+    )
 }
 
 /// Colour of a free cell covered by `n ≥ 1` of at most `max` MTRs.
 pub fn count_color(n: u32, max: u32) -> Rgba {
-    let f = if max <= 1 { 0.0 } else { (n - 1) as f64 / (max - 1) as f64 };
+    let f = if max <= 1 {
+        0.0
+    } else {
+        (n - 1) as f64 / (max - 1) as f64
+    };
     Rgba::hsl(210.0, 0.75, 0.85 - 0.55 * f)
 }
 
@@ -179,33 +191,69 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
         Layer::Mtr => {
             let id = opts.mtr.unwrap_or(0);
             if scene.mtrs.is_empty() {
-                return Err(RenderError::Missing { layer: "mtr", what: "MTRs" });
+                return Err(RenderError::Missing {
+                    layer: "mtr",
+                    what: "MTRs",
+                });
             }
-            Some(scene.mtrs.get(id as usize).ok_or(RenderError::NoSuchMtr { id, count: scene.mtrs.len() })?)
+            Some(scene.mtrs.get(id as usize).ok_or(RenderError::NoSuchMtr {
+                id,
+                count: scene.mtrs.len(),
+            })?)
         }
         _ => None,
     };
-    if layer == Layer::Ma && scene.graph.is_none_or(|gr| gr.nodes.is_empty() && gr.edges.is_empty()) {
-        return Err(RenderError::Missing { layer: "ma", what: "a medial-axis graph" });
+    if layer == Layer::Ma
+        && scene
+            .graph
+            .is_none_or(|gr| gr.nodes.is_empty() && gr.edges.is_empty())
+    {
+        return Err(RenderError::Missing {
+            layer: "ma",
+            what: "a medial-axis graph",
+        });
     }
     if layer == Layer::Overview && scene.mtrs.is_empty() {
-        return Err(RenderError::Missing { layer: "overview", what: "MTRs" });
+        return Err(RenderError::Missing {
+            layer: "overview",
+            what: "MTRs",
+        });
     }
 
     let big = g.width.max(g.height) as f64;
     let ppc = (opts.max_px.max(64) as f64 / big).min(32.0);
     let axis = layer == Layer::Grid;
-    let (left, top) = (MARGIN + if axis { 48.0 } else { 0.0 }, 48.0 + if axis { 14.0 } else { 0.0 });
+    let (left, top) = (
+        MARGIN + if axis { 48.0 } else { 0.0 },
+        48.0 + if axis { 14.0 } else { 0.0 },
+    );
     let (map_w, map_h) = (g.width as f64 * ppc, g.height as f64 * ppc);
-    let f = Frame { mx: left, my: top, ppc, origin: g.origin, cs: g.cell_size };
+    let f = Frame {
+        mx: left,
+        my: top,
+        ppc,
+        origin: g.origin,
+        cs: g.cell_size,
+    };
 
     // Cells.
     let faded = matches!(layer, Layer::Ma | Layer::Mtr);
-    let (free_c, blocked_c) = if faded { (FREE_FADED, BLOCKED_FADED) } else { (FREE, BLOCKED) };
-    let mut pixels: Vec<Rgba> = g.blocked.iter().map(|&b| if b { blocked_c } else { free_c }).collect();
+    let (free_c, blocked_c) = if faded {
+        (FREE_FADED, BLOCKED_FADED)
+    } else {
+        (FREE, BLOCKED)
+    };
+    let mut pixels: Vec<Rgba> = g
+        .blocked
+        .iter()
+        .map(|&b| if b { blocked_c } else { free_c })
+        .collect();
     let mut legend: Vec<(Swatch, String)> = vec![
         (Swatch::Fill(free_c), format!("free ({})", g.free_count())),
-        (Swatch::Fill(blocked_c), format!("blocked ({})", g.len() - g.free_count())),
+        (
+            Swatch::Fill(blocked_c),
+            format!("blocked ({})", g.len() - g.free_count()),
+        ),
     ];
     let mut subtitle = format!(
         "{}x{} cells of {} units, origin ({}, {})",
@@ -221,7 +269,14 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
                 *p = st_color(c.s, c.t);
             }
         }
-        subtitle = format!("MTR {} of {}: {} cells, path length {:.1}, on MA edge {}", m.id, scene.mtrs.len(), m.cells.len(), m.length, m.edge);
+        subtitle = format!(
+            "MTR {} of {}: {} cells, path length {:.1}, on MA edge {}",
+            m.id,
+            scene.mtrs.len(),
+            m.cells.len(),
+            m.length,
+            m.edge
+        );
     }
     let mut max_count = 0;
     if layer == Layer::Overview {
@@ -254,7 +309,10 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
             g.free_count()
         );
         legend.truncate(1);
-        legend[0] = (Swatch::Fill(UNCOVERED), format!("uncovered free ({uncovered})"));
+        legend[0] = (
+            Swatch::Fill(UNCOVERED),
+            format!("uncovered free ({uncovered})"),
+        );
         legend.push((Swatch::Fill(BLOCKED), "blocked".into()));
     }
 
@@ -264,25 +322,43 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
     }
     if let (Layer::Ma, Some(gr)) = (layer, scene.graph) {
         let n = |k: NodeKind| gr.nodes.iter().filter(|x| x.kind == k).count();
-        legend.push((Swatch::Line(MA_EDGE), format!("MA edge ({})", gr.edges.len())));
-        legend.push((Swatch::Dot(JUNCTION), format!("junction ({})", n(NodeKind::Junction))));
+        legend.push((
+            Swatch::Line(MA_EDGE),
+            format!("MA edge ({})", gr.edges.len()),
+        ));
+        legend.push((
+            Swatch::Dot(JUNCTION),
+            format!("junction ({})", n(NodeKind::Junction)),
+        ));
         legend.push((Swatch::Dot(END), format!("end ({})", n(NodeKind::End))));
         if n(NodeKind::Loop) > 0 {
-            legend.push((Swatch::Dot(LOOP), format!("loop node ({})", n(NodeKind::Loop))));
+            legend.push((
+                Swatch::Dot(LOOP),
+                format!("loop node ({})", n(NodeKind::Loop)),
+            ));
         }
-        subtitle = format!("medial axis: {} nodes, {} edges", gr.nodes.len(), gr.edges.len());
+        subtitle = format!(
+            "medial axis: {} nodes, {} edges",
+            gr.nodes.len(),
+            gr.edges.len()
+        );
     }
     if layer == Layer::Mtr {
         legend.push((Swatch::Line(INK), "supporting path".into()));
     }
     if layer == Layer::Overview {
-        legend.push((Swatch::Line(mtr_color(0)), "supporting path, one colour per MTR".into()));
+        legend.push((
+            Swatch::Line(mtr_color(0)),
+            "supporting path, one colour per MTR".into(),
+        ));
     }
 
     // Legend layout (flowing rows), computed before the canvas size.
     let mut width = (left + map_w + MARGIN).max(600.0);
     let title = format!("{} - {}", scene.name, layer.name());
-    width = width.max(text_width(&title, 2) + 2.0 * MARGIN).max(text_width(&subtitle, 1) + 2.0 * MARGIN);
+    width = width
+        .max(text_width(&title, 2) + 2.0 * MARGIN)
+        .max(text_width(&subtitle, 1) + 2.0 * MARGIN);
     let row_h = 24.0;
     let mut rows: Vec<Vec<usize>> = vec![vec![]];
     let mut x = MARGIN;
@@ -292,7 +368,9 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
             rows.push(vec![]);
             x = MARGIN;
         }
-        rows.last_mut().map(|r| r.push(i));
+        if let Some(r) = rows.last_mut() {
+            r.push(i);
+        }
         x += w;
     }
     let extra_h = match layer {
@@ -303,19 +381,43 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
     let scale_y = top + map_h + 14.0;
     let legend_y = scale_y + 34.0;
     let height = legend_y + rows.len() as f64 * row_h + extra_h + MARGIN;
-    let mut cv = Canvas::new(width.ceil() as u32, height.ceil() as u32, Rgba::rgb(255, 255, 255));
+    let mut cv = Canvas::new(
+        width.ceil() as u32,
+        height.ceil() as u32,
+        Rgba::rgb(255, 255, 255),
+    );
 
     cv.text(MARGIN, 10.0, 2, INK, title);
     cv.text(MARGIN, 30.0, 1, Rgba::rgb(80, 80, 90), subtitle);
-    cv.push(Shape::Image { x: f.mx, y: f.my, w: map_w, h: map_h, cols: g.width, rows: g.height, pixels });
+    cv.push(Shape::Image {
+        x: f.mx,
+        y: f.my,
+        w: map_w,
+        h: map_h,
+        cols: g.width,
+        rows: g.height,
+        pixels,
+    });
 
     // Grid lines and numbers.
     if ppc >= if axis { 3.0 } else { 8.0 } {
         for c in 0..=g.width {
-            cv.push(Shape::Rect { x: f.mx + c as f64 * ppc - 0.5, y: f.my, w: 1.0, h: map_h, fill: GRIDLINE.with_alpha(160) });
+            cv.push(Shape::Rect {
+                x: f.mx + c as f64 * ppc - 0.5,
+                y: f.my,
+                w: 1.0,
+                h: map_h,
+                fill: GRIDLINE.with_alpha(160),
+            });
         }
         for r in 0..=g.height {
-            cv.push(Shape::Rect { x: f.mx, y: f.my + r as f64 * ppc - 0.5, w: map_w, h: 1.0, fill: GRIDLINE.with_alpha(160) });
+            cv.push(Shape::Rect {
+                x: f.mx,
+                y: f.my + r as f64 * ppc - 0.5,
+                w: map_w,
+                h: 1.0,
+                fill: GRIDLINE.with_alpha(160),
+            });
         }
     }
     if axis {
@@ -333,7 +435,12 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
         }
     }
     cv.push(Shape::Path {
-        rings: vec![vec![[f.mx, f.my], [f.mx + map_w, f.my], [f.mx + map_w, f.my + map_h], [f.mx, f.my + map_h]]],
+        rings: vec![vec![
+            [f.mx, f.my],
+            [f.mx + map_w, f.my],
+            [f.mx + map_w, f.my + map_h],
+            [f.mx, f.my + map_h],
+        ]],
         fill: None,
         stroke: Some((INK, 1.0)),
     });
@@ -349,15 +456,26 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
             rings.push(&o.outer);
             rings.extend(o.holes.iter());
         }
-        let pr: Vec<Vec<[f64; 2]>> = rings.iter().map(|r| r.iter().map(|p| f.px(*p)).collect()).collect();
-        cv.push(Shape::Path { rings: pr, fill: None, stroke: Some((OUTLINE, 1.5)) });
+        let pr: Vec<Vec<[f64; 2]>> = rings
+            .iter()
+            .map(|r| r.iter().map(|p| f.px(*p)).collect())
+            .collect();
+        cv.push(Shape::Path {
+            rings: pr,
+            fill: None,
+            stroke: Some((OUTLINE, 1.5)),
+        });
     }
 
     // Medial axis.
     if let (Layer::Ma, Some(gr)) = (layer, scene.graph) {
         let w = (ppc * 0.35).clamp(1.5, 4.0);
         for e in &gr.edges {
-            cv.push(Shape::Line { pts: e.polyline.iter().map(|p| f.px(*p)).collect(), color: MA_EDGE, width: w });
+            cv.push(Shape::Line {
+                pts: e.polyline.iter().map(|p| f.px(*p)).collect(),
+                color: MA_EDGE,
+                width: w,
+            });
         }
         let r = (ppc * 0.45).clamp(3.0, 7.0);
         for n in &gr.nodes {
@@ -366,19 +484,37 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
                 NodeKind::End => END,
                 NodeKind::Loop => LOOP,
             };
-            cv.push(Shape::Circle { c: f.px(n.pos), r, fill: c, stroke: Some((Rgba::rgb(255, 255, 255), 1.0)) });
+            cv.push(Shape::Circle {
+                c: f.px(n.pos),
+                r,
+                fill: c,
+                stroke: Some((Rgba::rgb(255, 255, 255), 1.0)),
+            });
         }
     }
 
     // One MTR's path with marks.
     if let Some(m) = chosen {
         let pts: Vec<[f64; 2]> = m.path.iter().map(|p| f.px(*p)).collect();
-        cv.push(Shape::Line { pts: pts.clone(), color: Rgba::rgb(255, 255, 255), width: 5.0 });
-        cv.push(Shape::Line { pts, color: INK, width: 2.5 });
+        cv.push(Shape::Line {
+            pts: pts.clone(),
+            color: Rgba::rgb(255, 255, 255),
+            width: 5.0,
+        });
+        cv.push(Shape::Line {
+            pts,
+            color: INK,
+            width: 2.5,
+        });
         for (k, u) in [0.0, 0.25, 0.5, 0.75, 1.0].iter().enumerate() {
             let p = f.px(path_point(m, *u));
             let r = if k == 0 || k == 4 { 5.0 } else { 3.5 };
-            cv.push(Shape::Circle { c: p, r, fill: st_color(*u, *u), stroke: Some((INK, 1.5)) });
+            cv.push(Shape::Circle {
+                c: p,
+                r,
+                fill: st_color(*u, *u),
+                stroke: Some((INK, 1.5)),
+            });
             let label = ["s=0", "1/4", "1/2", "3/4", "s=1"][k];
             cv.text(p[0] + 6.0, p[1] - 14.0, 1, INK, label);
         }
@@ -387,7 +523,11 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
     // Overview paths.
     if layer == Layer::Overview {
         for m in scene.mtrs {
-            cv.push(Shape::Line { pts: m.path.iter().map(|p| f.px(*p)).collect(), color: mtr_color(m.id), width: 1.5 });
+            cv.push(Shape::Line {
+                pts: m.path.iter().map(|p| f.px(*p)).collect(),
+                color: mtr_color(m.id),
+                width: 1.5,
+            });
         }
     }
 
@@ -395,10 +535,34 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
     let world_w = g.width as f64 * g.cell_size;
     let len = nice_step(world_w / 5.0);
     let bar = len / g.cell_size * ppc;
-    cv.push(Shape::Rect { x: MARGIN, y: scale_y + 4.0, w: bar, h: 4.0, fill: INK });
-    cv.push(Shape::Rect { x: MARGIN, y: scale_y, w: 2.0, h: 12.0, fill: INK });
-    cv.push(Shape::Rect { x: MARGIN + bar - 2.0, y: scale_y, w: 2.0, h: 12.0, fill: INK });
-    cv.text(MARGIN + bar + 10.0, scale_y - 1.0, 2, INK, format!("{} units", trim(len)));
+    cv.push(Shape::Rect {
+        x: MARGIN,
+        y: scale_y + 4.0,
+        w: bar,
+        h: 4.0,
+        fill: INK,
+    });
+    cv.push(Shape::Rect {
+        x: MARGIN,
+        y: scale_y,
+        w: 2.0,
+        h: 12.0,
+        fill: INK,
+    });
+    cv.push(Shape::Rect {
+        x: MARGIN + bar - 2.0,
+        y: scale_y,
+        w: 2.0,
+        h: 12.0,
+        fill: INK,
+    });
+    cv.text(
+        MARGIN + bar + 10.0,
+        scale_y - 1.0,
+        2,
+        INK,
+        format!("{} units", trim(len)),
+    );
 
     // Legend.
     for (ri, row) in rows.iter().enumerate() {
@@ -408,15 +572,35 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
             let (sw, label) = &legend[i];
             match sw {
                 Swatch::Fill(c) => {
-                    cv.push(Shape::Rect { x, y, w: 20.0, h: 16.0, fill: *c });
+                    cv.push(Shape::Rect {
+                        x,
+                        y,
+                        w: 20.0,
+                        h: 16.0,
+                        fill: *c,
+                    });
                     cv.push(Shape::Path {
-                        rings: vec![vec![[x, y], [x + 20.0, y], [x + 20.0, y + 16.0], [x, y + 16.0]]],
+                        rings: vec![vec![
+                            [x, y],
+                            [x + 20.0, y],
+                            [x + 20.0, y + 16.0],
+                            [x, y + 16.0],
+                        ]],
                         fill: None,
                         stroke: Some((INK, 1.0)),
                     });
                 }
-                Swatch::Line(c) => cv.push(Shape::Line { pts: vec![[x, y + 8.0], [x + 20.0, y + 8.0]], color: *c, width: 3.0 }),
-                Swatch::Dot(c) => cv.push(Shape::Circle { c: [x + 10.0, y + 8.0], r: 6.0, fill: *c, stroke: None }),
+                Swatch::Line(c) => cv.push(Shape::Line {
+                    pts: vec![[x, y + 8.0], [x + 20.0, y + 8.0]],
+                    color: *c,
+                    width: 3.0,
+                }),
+                Swatch::Dot(c) => cv.push(Shape::Circle {
+                    c: [x + 10.0, y + 8.0],
+                    r: 6.0,
+                    fill: *c,
+                    stroke: None,
+                }),
             }
             cv.text(x + 28.0, y, 2, INK, label.clone());
             x += 28.0 + text_width(label, 2) + 20.0;
@@ -431,7 +615,13 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
         for i in 0..n {
             for j in i..n {
                 let (s, t) = ((i as f64 + 0.5) / n as f64, (j as f64 + 0.5) / n as f64);
-                cv.push(Shape::Rect { x: x0 + i as f64 * cell, y: y0 + j as f64 * cell, w: cell, h: cell, fill: st_color(s, t) });
+                cv.push(Shape::Rect {
+                    x: x0 + i as f64 * cell,
+                    y: y0 + j as f64 * cell,
+                    w: cell,
+                    h: cell,
+                    fill: st_color(s, t),
+                });
             }
         }
         let side = n as f64 * cell;
@@ -439,9 +629,27 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
         cv.text(x0 - 36.0, y0 + side - 8.0, 1, INK, "t=1");
         cv.text(x0 - 4.0, y0 + side + 4.0, 1, INK, "s=0");
         cv.text(x0 + side - 20.0, y0 + side + 4.0, 1, INK, "s=1");
-        cv.text(x0 + side + 16.0, y0 + 4.0, 2, INK, "cell colour = its interval (s, t) on the path:");
-        cv.text(x0 + side + 16.0, y0 + 26.0, 2, INK, "hue by s (red 0 .. violet 1),");
-        cv.text(x0 + side + 16.0, y0 + 48.0, 2, INK, "lightness by t (dark 0 .. light 1)");
+        cv.text(
+            x0 + side + 16.0,
+            y0 + 4.0,
+            2,
+            INK,
+            "cell colour = its interval (s, t) on the path:",
+        );
+        cv.text(
+            x0 + side + 16.0,
+            y0 + 26.0,
+            2,
+            INK,
+            "hue by s (red 0 .. violet 1),",
+        );
+        cv.text(
+            x0 + side + 16.0,
+            y0 + 48.0,
+            2,
+            INK,
+            "lightness by t (dark 0 .. light 1)",
+        );
     }
     if layer == Layer::Overview && max_count > 0 {
         let mut x = MARGIN;
@@ -449,8 +657,18 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
         x += text_width("MTRs per cell:", 2) + 10.0;
         let steps = max_count.min(8);
         for k in 0..steps {
-            let n = if steps == max_count { k + 1 } else { 1 + (k * (max_count - 1)) / (steps - 1).max(1) };
-            cv.push(Shape::Rect { x, y: extra_y, w: 20.0, h: 16.0, fill: count_color(n, max_count) });
+            let n = if steps == max_count {
+                k + 1
+            } else {
+                1 + (k * (max_count - 1)) / (steps - 1).max(1)
+            };
+            cv.push(Shape::Rect {
+                x,
+                y: extra_y,
+                w: 20.0,
+                h: 16.0,
+                fill: count_color(n, max_count),
+            });
             let s = format!("{n}");
             cv.text(x + 24.0, extra_y + 2.0, 1, INK, s.clone());
             x += 32.0 + text_width(&s, 1);
@@ -476,8 +694,15 @@ pub fn path_point(m: &Mtr, u: f64) -> [f64; 2] {
     for i in 1..pts.len() {
         if cum[i] >= target {
             let seg = cum[i] - cum[i - 1];
-            let f = if seg > 0.0 { (target - cum[i - 1]) / seg } else { 0.0 };
-            return [pts[i - 1][0] + f * (pts[i][0] - pts[i - 1][0]), pts[i - 1][1] + f * (pts[i][1] - pts[i - 1][1])];
+            let f = if seg > 0.0 {
+                (target - cum[i - 1]) / seg
+            } else {
+                0.0
+            };
+            return [
+                pts[i - 1][0] + f * (pts[i][0] - pts[i - 1][0]),
+                pts[i - 1][1] + f * (pts[i][1] - pts[i - 1][1]),
+            ];
         }
     }
     pts[pts.len() - 1]
