@@ -28,15 +28,18 @@ use crate::medial_axis::{MaParams, MaParamsError, medial_axis};
 use crate::model::{CompileParams, CompileStats, Compiled, Mtr, MtrCell};
 use crate::prune;
 use crate::visibility::Visibility;
+use core::sync::atomic::{AtomicU64, Ordering};
+use core::time::Duration;
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// Why a compile failed.
 #[derive(Debug, thiserror::Error)]
 pub enum CompileError {
     /// The map has no free cell at all.
-    #[error("map `{0}` has no free cells: nothing to compile (check --obstacle dark|light and --threshold)")]
+    #[error(
+        "map `{0}` has no free cells: nothing to compile (check --obstacle dark|light and --threshold)"
+    )]
     NoFreeCells(String),
     /// The grid's fields disagree with each other.
     #[error("map `{name}`: malformed grid: {what}")]
@@ -100,18 +103,32 @@ pub fn compile_detailed(
     progress: &(dyn Fn(&str, u64, u64) + Sync),
 ) -> Result<(Compiled, Diagnostics), CompileError> {
     let g = &map.grid;
-    let bad = |what: String| CompileError::BadGrid { name: map.name.clone(), what };
+    let bad = |what: String| CompileError::BadGrid {
+        name: map.name.clone(),
+        what,
+    };
     if g.blocked.len() != g.width as usize * g.height as usize {
-        return Err(bad(format!("{}×{} cells but {} occupancy values", g.width, g.height, g.blocked.len())));
+        return Err(bad(format!(
+            "{}×{} cells but {} occupancy values",
+            g.width,
+            g.height,
+            g.blocked.len()
+        )));
     }
     if !(g.cell_size.is_finite() && g.cell_size > 0.0) {
-        return Err(bad(format!("cell size {} is not a positive number", g.cell_size)));
+        return Err(bad(format!(
+            "cell size {} is not a positive number",
+            g.cell_size
+        )));
     }
     if !(g.origin[0].is_finite() && g.origin[1].is_finite()) {
         return Err(bad(format!("origin {:?} is not finite", g.origin)));
     }
     if g.len() >= u32::MAX as usize {
-        return Err(bad(format!("{} cells do not fit 32-bit cell indices", g.len())));
+        return Err(bad(format!(
+            "{} cells do not fit 32-bit cell indices",
+            g.len()
+        )));
     }
     let ma_params = MaParams::from_lambda(params.lambda);
     ma_params.validate()?;
@@ -125,7 +142,13 @@ pub fn compile_detailed(
                 .num_threads(n)
                 .build()
                 .map_err(|e| CompileError::Threads(n, e.to_string()))
-                .and_then(|p| if n == 0 { Err(CompileError::Threads(0, "need at least 1".into())) } else { Ok(p) })?,
+                .and_then(|p| {
+                    if n == 0 {
+                        Err(CompileError::Threads(0, "need at least 1".into()))
+                    } else {
+                        Ok(p)
+                    }
+                })?,
         ),
         None => None,
     };
@@ -193,11 +216,19 @@ fn pipeline(
         cells.push(c);
     }
 
-    let paths: Vec<Path> = ma.graph.edges.iter().map(|e| Path::new(&e.polyline)).collect();
+    let paths: Vec<Path> = ma
+        .graph
+        .edges
+        .iter()
+        .map(|e| Path::new(&e.polyline))
+        .collect();
     coverage_pass(map, &vis, &paths, &label, &mut cells, &mut diag, progress);
     lap("coverage", &mut phases);
 
-    let ids: Vec<Vec<u32>> = cells.iter().map(|cs| cs.iter().map(|c| c.cell).collect()).collect();
+    let ids: Vec<Vec<u32>> = cells
+        .iter()
+        .map(|cs| cs.iter().map(|c| c.cell).collect())
+        .collect();
     let keep = prune::dominated(&ids, g.len());
     diag.empty_removed = ids.iter().filter(|c| c.is_empty()).count() as u64;
     let mut mtrs = Vec::new();
@@ -216,7 +247,10 @@ fn pipeline(
         });
     }
     lap("prune", &mut phases);
-    let kept_ids: Vec<Vec<u32>> = mtrs.iter().map(|m| m.cells.iter().map(|c| c.cell).collect()).collect();
+    let kept_ids: Vec<Vec<u32>> = mtrs
+        .iter()
+        .map(|m| m.cells.iter().map(|c| c.cell).collect())
+        .collect();
     let overlaps = prune::overlaps(&kept_ids, g.len());
     let mut covered = vec![false; g.len()];
     for m in &kept_ids {
@@ -279,7 +313,9 @@ fn coverage_pass(
             if g.blocked[c as usize] || !owners[c as usize].is_empty() {
                 continue;
             }
-            let mut ms: Vec<u32> = expand::neighbours4(g, c).flat_map(|n| owners[n as usize].iter().copied()).collect();
+            let mut ms: Vec<u32> = expand::neighbours4(g, c)
+                .flat_map(|n| owners[n as usize].iter().copied())
+                .collect();
             ms.sort_unstable();
             ms.dedup();
             for m in ms {
@@ -347,21 +383,38 @@ mod tests {
                 g.blocked[r * w as usize + c] = ch == '@';
             }
         }
-        Map { name: "t".into(), grid: g, polygons: None, source_hash: 7 }
+        Map {
+            name: "t".into(),
+            grid: g,
+            polygons: None,
+            source_hash: 7,
+        }
     }
 
     #[test]
     fn errors() {
         let m = map(&["@@", "@@"]);
-        assert!(matches!(compile(&m, &CompileParams::default()), Err(CompileError::NoFreeCells(_))));
+        assert!(matches!(
+            compile(&m, &CompileParams::default()),
+            Err(CompileError::NoFreeCells(_))
+        ));
         let m = map(&["..", ".."]);
-        let p = CompileParams { lambda: f64::NAN, threads: None };
+        let p = CompileParams {
+            lambda: f64::NAN,
+            threads: None,
+        };
         assert!(matches!(compile(&m, &p), Err(CompileError::BadParams(_))));
-        let p = CompileParams { lambda: 1.0, threads: Some(0) };
+        let p = CompileParams {
+            lambda: 1.0,
+            threads: Some(0),
+        };
         assert!(compile(&m, &p).is_err());
         let mut m = map(&["..", ".."]);
         m.grid.blocked.pop();
-        assert!(matches!(compile(&m, &CompileParams::default()), Err(CompileError::BadGrid { .. })));
+        assert!(matches!(
+            compile(&m, &CompileParams::default()),
+            Err(CompileError::BadGrid { .. })
+        ));
     }
 
     #[test]
@@ -378,8 +431,14 @@ mod tests {
             "@..................@",
             "@@@@@@@@@@@@@@@@@@@@",
         ]);
-        let p1 = CompileParams { lambda: 1.0, threads: Some(1) };
-        let p2 = CompileParams { lambda: 1.0, threads: Some(2) };
+        let p1 = CompileParams {
+            lambda: 1.0,
+            threads: Some(1),
+        };
+        let p2 = CompileParams {
+            lambda: 1.0,
+            threads: Some(2),
+        };
         let (a, d) = compile_detailed(&m, &p1, &|_, _, _| {}).unwrap();
         let (mut b, _) = compile_detailed(&m, &p2, &|_, _, _| {}).unwrap();
         b.stats.phases = a.stats.phases.clone();

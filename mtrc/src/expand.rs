@@ -87,11 +87,16 @@ impl Path {
         let mut acc = 0.0;
         for i in 0..pts.len() {
             if i > 0 {
-                acc += ((pts[i][0] - pts[i - 1][0]).powi(2) + (pts[i][1] - pts[i - 1][1]).powi(2)).sqrt();
+                acc += ((pts[i][0] - pts[i - 1][0]).powi(2) + (pts[i][1] - pts[i - 1][1]).powi(2))
+                    .sqrt();
             }
             cum.push(acc);
         }
-        Path { pts: pts.to_vec(), cum, length: acc }
+        Path {
+            pts: pts.to_vec(),
+            cum,
+            length: acc,
+        }
     }
 
     /// The point at fraction `u` (0..=1) of the arc length.
@@ -193,7 +198,8 @@ pub fn neighbours4(grid: &Grid, c: u32) -> impl Iterator<Item = u32> + '_ {
     if y + 1 < grid.height {
         out[3] = c + w;
     }
-    out.into_iter().filter(move |&n| n != u32::MAX && !grid.blocked[n as usize])
+    out.into_iter()
+        .filter(move |&n| n != u32::MAX && !grid.blocked[n as usize])
 }
 
 /// Per-thread scratch memory, reused across edges (stamped, never cleared).
@@ -211,10 +217,20 @@ pub struct Scratch {
 impl Scratch {
     /// Scratch for a grid of `n` cells.
     pub fn new(n: usize) -> Scratch {
-        Scratch { epoch: 0, stamp: vec![0; n], state: vec![0; n], lo: vec![0; n], hi: vec![0; n] }
+        Scratch {
+            epoch: 0,
+            stamp: vec![0; n],
+            state: vec![0; n],
+            lo: vec![0; n],
+            hi: vec![0; n],
+        }
     }
     fn state(&self, c: u32) -> u8 {
-        if self.stamp[c as usize] == self.epoch { self.state[c as usize] } else { 0 }
+        if self.stamp[c as usize] == self.epoch {
+            self.state[c as usize]
+        } else {
+            0
+        }
     }
     fn set(&mut self, c: u32, s: u8) {
         self.stamp[c as usize] = self.epoch;
@@ -317,7 +333,11 @@ impl Edge<'_> {
             for _ in 0..REFINE_STEPS {
                 let m = 0.5 * (lo + hi);
                 self.tests += 1;
-                if self.vis.los(x, self.path.at(m)) { hi = m } else { lo = m }
+                if self.vis.los(x, self.path.at(m)) {
+                    hi = m
+                } else {
+                    lo = m
+                }
             }
             s = hi;
         }
@@ -327,7 +347,11 @@ impl Edge<'_> {
             for _ in 0..REFINE_STEPS {
                 let m = 0.5 * (lo + hi);
                 self.tests += 1;
-                if self.vis.los(x, self.path.at(m)) { lo = m } else { hi = m }
+                if self.vis.los(x, self.path.at(m)) {
+                    lo = m
+                } else {
+                    hi = m
+                }
             }
             t = lo;
         }
@@ -353,7 +377,12 @@ pub fn expand_edge(
         return (Vec::new(), counts);
     }
     let samples = Samples::new(&path, SAMPLE_SPACING_CELLS * grid.cell_size);
-    let mut ed = Edge { vis, path: &path, samples, tests: 0 };
+    let mut ed = Edge {
+        vis,
+        path: &path,
+        samples,
+        tests: 0,
+    };
     scratch.epoch = scratch.epoch.wrapping_add(1);
     if scratch.epoch == 0 {
         scratch.stamp.iter_mut().for_each(|s| *s = u32::MAX);
@@ -436,7 +465,11 @@ pub fn expand_edge(
                         b = b.max(scratch.hi[nb as usize]);
                     }
                 }
-                let r = if a <= b { ed.run_in(center(c), a, b) } else { None };
+                let r = if a <= b {
+                    ed.run_in(center(c), a, b)
+                } else {
+                    None
+                };
                 results.push((c, r));
             }
             frontier.clear();
@@ -477,7 +510,12 @@ pub fn expand_edge(
 /// the coverage pass for the few cells expansion left out.
 pub fn full_interval(vis: &Visibility, path: &Path, spacing: f64, x: Point) -> Option<(f64, f64)> {
     let samples = Samples::new(path, spacing);
-    let mut ed = Edge { vis, path, samples, tests: 0 };
+    let mut ed = Edge {
+        vis,
+        path,
+        samples,
+        tests: 0,
+    };
     let last = ed.samples.last();
     let mut first = None;
     let mut end = 0;
@@ -539,7 +577,7 @@ mod tests {
         // line of the corridor.
         let poly = vec![[1.5, 1.5], [5.0, 1.5], [5.0, 5.5]];
         let seeds: Vec<u32> = vec![11, 12, 13, 14, 15];
-        let label = retraction_labels(&g, &[seeds.clone()]);
+        let label = retraction_labels(&g, core::slice::from_ref(&seeds));
         let vis = Visibility::Grid(g.clone());
         let mut sc = Scratch::new(g.len());
         let (cells, counts) = expand_edge(&g, &vis, &poly, &seeds, &label, 0, &mut sc);
@@ -575,7 +613,7 @@ mod tests {
         ]);
         let poly = vec![[1.5, 1.5], [11.5, 1.5]];
         let seeds: Vec<u32> = (14..=24).collect();
-        let label = retraction_labels(&g, &[seeds.clone()]);
+        let label = retraction_labels(&g, core::slice::from_ref(&seeds));
         let vis = Visibility::Grid(g.clone());
         let mut sc = Scratch::new(g.len());
         let (cells, _) = expand_edge(&g, &vis, &poly, &seeds, &label, 0, &mut sc);
@@ -589,7 +627,10 @@ mod tests {
             let (x, y) = g.coords(m.cell as usize);
             let full = full_interval(&vis, &path, 0.5, g.center(x, y));
             let (s, t) = full.unwrap_or_else(|| panic!("two runs at {:?} {m:?}", (x, y)));
-            assert!((s - m.s).abs() < 0.06 && (t - m.t).abs() < 0.06, "{m:?} {s} {t}");
+            assert!(
+                (s - m.s).abs() < 0.06 && (t - m.t).abs() < 0.06,
+                "{m:?} {s} {t}"
+            );
         }
     }
 }

@@ -24,7 +24,11 @@ pub fn dominated(cells: &[Vec<u32>], n_cells: usize) -> Vec<bool> {
             continue;
         }
         // The cell of A held by the fewest MTRs.
-        let pivot = ca.iter().min_by_key(|&&c| index[c as usize].len()).copied().unwrap_or(0);
+        let pivot = ca
+            .iter()
+            .min_by_key(|&&c| index[c as usize].len())
+            .copied()
+            .unwrap_or(0);
         for &b in &index[pivot as usize] {
             let b = b as usize;
             if b == a || cells[b].len() < ca.len() {
@@ -109,9 +113,22 @@ mod tests {
 
     #[test]
     fn small_cases() {
-        let cells = vec![vec![1, 2, 3], vec![2, 3], vec![1, 2, 3], vec![4], vec![], vec![3, 4]];
-        assert_eq!(dominated(&cells, 10), vec![true, false, false, false, false, true]);
-        assert_eq!(overlaps(&cells, 10), vec![(0, 1), (0, 2), (0, 5), (1, 2), (1, 5), (2, 5), (3, 5)]);
+        let cells = vec![
+            vec![1, 2, 3],
+            vec![2, 3],
+            vec![1, 2, 3],
+            vec![4],
+            vec![],
+            vec![3, 4],
+        ];
+        assert_eq!(
+            dominated(&cells, 10),
+            vec![true, false, false, false, false, true]
+        );
+        assert_eq!(
+            overlaps(&cells, 10),
+            vec![(0, 1), (0, 2), (0, 5), (1, 2), (1, 5), (2, 5), (3, 5)]
+        );
     }
 
     #[test]

@@ -96,7 +96,8 @@ pub fn grid_los(grid: &Grid, a: Point, b: Point) -> bool {
     let dy = by - ay;
     if dx == 0.0 && dy == 0.0 {
         return !blocked(ax.floor() as i64, ay.floor() as i64)
-            || (ax.fract() == 0.0 || ay.fract() == 0.0) && !point_on_boundary_blocked(grid, ax, ay);
+            || (ax.fract() == 0.0 || ay.fract() == 0.0)
+                && !point_on_boundary_blocked(grid, ax, ay);
     }
     if dx == 0.0 && ax.fract() == 0.0 {
         return along_line(grid, ax as i64, ay, by, false);
@@ -106,12 +107,28 @@ pub fn grid_los(grid: &Grid, a: Point, b: Point) -> bool {
     }
     let start = |p: f64, d: f64| -> i64 {
         let f = p.floor();
-        if f == p && d < 0.0 { f as i64 - 1 } else { f as i64 }
+        if f == p && d < 0.0 {
+            f as i64 - 1
+        } else {
+            f as i64
+        }
     };
     let mut c = start(ax, dx);
     let mut r = start(ay, dy);
-    let sx: i64 = if dx > 0.0 { 1 } else if dx < 0.0 { -1 } else { 0 };
-    let sy: i64 = if dy > 0.0 { 1 } else if dy < 0.0 { -1 } else { 0 };
+    let sx: i64 = if dx > 0.0 {
+        1
+    } else if dx < 0.0 {
+        -1
+    } else {
+        0
+    };
+    let sy: i64 = if dy > 0.0 {
+        1
+    } else if dy < 0.0 {
+        -1
+    } else {
+        0
+    };
     let next = |p: f64, cell: i64, d: f64| -> (f64, f64) {
         if d > 0.0 {
             (((cell + 1) as f64 - p) / d, 1.0 / d)
@@ -153,11 +170,18 @@ pub fn grid_los(grid: &Grid, a: Point, b: Point) -> bool {
 /// A degenerate segment (one point) on a cell boundary: visible unless every
 /// cell touching the point is blocked.
 fn point_on_boundary_blocked(grid: &Grid, x: f64, y: f64) -> bool {
-    let cs: Vec<i64> =
-        if x.fract() == 0.0 { vec![x as i64 - 1, x as i64] } else { vec![x.floor() as i64] };
-    let rs: Vec<i64> =
-        if y.fract() == 0.0 { vec![y as i64 - 1, y as i64] } else { vec![y.floor() as i64] };
-    cs.iter().all(|&c| rs.iter().all(|&r| grid.is_blocked(c, r)))
+    let cs: Vec<i64> = if x.fract() == 0.0 {
+        vec![x as i64 - 1, x as i64]
+    } else {
+        vec![x.floor() as i64]
+    };
+    let rs: Vec<i64> = if y.fract() == 0.0 {
+        vec![y as i64 - 1, y as i64]
+    } else {
+        vec![y.floor() as i64]
+    };
+    cs.iter()
+        .all(|&c| rs.iter().all(|&r| grid.is_blocked(c, r)))
 }
 
 /// A segment on the grid line `line` (x = line when `horizontal` is false,
@@ -166,17 +190,28 @@ fn along_line(grid: &Grid, line: i64, p0: f64, p1: f64, horizontal: bool) -> boo
     let (lo, hi) = if p0 <= p1 { (p0, p1) } else { (p1, p0) };
     // (side a, side b) of the line at along-coordinate index k.
     let cell = |side: i64, k: i64| {
-        if horizontal { grid.is_blocked(k, line + side) } else { grid.is_blocked(line + side, k) }
+        if horizontal {
+            grid.is_blocked(k, line + side)
+        } else {
+            grid.is_blocked(line + side, k)
+        }
     };
     let first = lo.floor() as i64;
-    let last = if hi.fract() == 0.0 { hi as i64 - 1 } else { hi.floor() as i64 };
+    let last = if hi.fract() == 0.0 {
+        hi as i64 - 1
+    } else {
+        hi.floor() as i64
+    };
     for k in first..=last.max(first) {
         // Both sides blocked along this stretch: a slit, blocked.
         if cell(-1, k) && cell(0, k) {
             return false;
         }
         // Vertex at k (strictly inside): the diagonal pairs.
-        if (k as f64) > lo && (k as f64) < hi && (cell(-1, k - 1) && cell(0, k) || cell(0, k - 1) && cell(-1, k)) {
+        if (k as f64) > lo
+            && (k as f64) < hi
+            && (cell(-1, k - 1) && cell(0, k) || cell(0, k - 1) && cell(-1, k))
+        {
             return false;
         }
     }
@@ -237,8 +272,18 @@ impl PolygonLos {
         let bucket = (grid.cell_size * BUCKET_CELLS as f64).max(f64::MIN_POSITIVE);
         let bw = (((hi[0] - lo[0]) / bucket).ceil() as u32).clamp(1, 1 << 12);
         let bh = (((hi[1] - lo[1]) / bucket).ceil() as u32).clamp(1, 1 << 12);
-        let bucket = bucket.max((hi[0] - lo[0]) / bw as f64).max((hi[1] - lo[1]) / bh as f64);
-        let mut me = PolygonLos { segs, polys, origin: lo, bucket, bw, bh, buckets: Vec::new() };
+        let bucket = bucket
+            .max((hi[0] - lo[0]) / bw as f64)
+            .max((hi[1] - lo[1]) / bh as f64);
+        let mut me = PolygonLos {
+            segs,
+            polys,
+            origin: lo,
+            bucket,
+            bw,
+            bh,
+            buckets: Vec::new(),
+        };
         let mut buckets = vec![Vec::new(); bw as usize * bh as usize];
         for (i, s) in me.segs.iter().enumerate() {
             me.walk_buckets(s[0], s[1], |b| {
@@ -257,7 +302,12 @@ impl PolygonLos {
     /// widened by a hair so a segment on a bucket line lands in both). `f`
     /// returns `true` to stop; the walk returns whether it was stopped.
     fn walk_buckets(&self, a: Point, b: Point, mut f: impl FnMut(usize) -> bool) -> bool {
-        let to = |p: Point| [(p[0] - self.origin[0]) / self.bucket, (p[1] - self.origin[1]) / self.bucket];
+        let to = |p: Point| {
+            [
+                (p[0] - self.origin[0]) / self.bucket,
+                (p[1] - self.origin[1]) / self.bucket,
+            ]
+        };
         let (pa, pb) = (to(a), to(b));
         let (w, h) = (self.bw as i64, self.bh as i64);
         let eps = 1e-7;
@@ -332,7 +382,9 @@ impl PolygonLos {
             let d2 = orient(a, b, e);
             let d3 = orient(c, e, a);
             let d4 = orient(c, e, b);
-            if (d1 > 0.0 && d2 < 0.0 || d1 < 0.0 && d2 > 0.0) && (d3 > 0.0 && d4 < 0.0 || d3 < 0.0 && d4 > 0.0) {
+            if (d1 > 0.0 && d2 < 0.0 || d1 < 0.0 && d2 > 0.0)
+                && (d3 > 0.0 && d4 < 0.0 || d3 < 0.0 && d4 > 0.0)
+            {
                 blocked = true;
                 return true;
             }
@@ -347,7 +399,9 @@ impl PolygonLos {
             }
             false
         };
-        let _ = self.walk_buckets(a, b, |bk| self.buckets[bk].iter().any(|&i| test(i as usize)));
+        let _ = self.walk_buckets(a, b, |bk| {
+            self.buckets[bk].iter().any(|&i| test(i as usize))
+        });
         if blocked {
             return false;
         }
@@ -378,7 +432,11 @@ impl PolygonLos {
 fn dist_point_seg(p: Point, a: Point, b: Point) -> f64 {
     let d = [b[0] - a[0], b[1] - a[1]];
     let l2 = d[0] * d[0] + d[1] * d[1];
-    let t = if l2 > 0.0 { (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if l2 > 0.0 {
+        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let q = [a[0] + t * d[0] - p[0], a[1] + t * d[1] - p[1]];
     (q[0] * q[0] + q[1] * q[1]).sqrt()
 }
@@ -469,10 +527,19 @@ mod tests {
     #[test]
     fn polygon_rule() {
         let pm = PolygonMap {
-            boundary: Some(Polygon { outer: square(0.0, 0.0, 10.0, 10.0), holes: vec![] }),
+            boundary: Some(Polygon {
+                outer: square(0.0, 0.0, 10.0, 10.0),
+                holes: vec![],
+            }),
             obstacles: vec![
-                Polygon { outer: square(4.0, 4.0, 6.0, 6.0), holes: vec![] },
-                Polygon { outer: square(6.0, 6.0, 8.0, 8.0), holes: vec![] },
+                Polygon {
+                    outer: square(4.0, 4.0, 6.0, 6.0),
+                    holes: vec![],
+                },
+                Polygon {
+                    outer: square(6.0, 6.0, 8.0, 8.0),
+                    holes: vec![],
+                },
             ],
         };
         let g = Grid::new_free(10, 10, 1.0, [0.0, 0.0]);
