@@ -175,8 +175,12 @@ pub fn write_output(path: &std::path::Path, bytes: &[u8]) -> anyhow::Result<()> 
 /// without repeating a cause that the previous message already ends with.
 pub fn error_message(e: &anyhow::Error) -> String {
     let mut parts: Vec<String> = Vec::new();
+    let marker = BadInput.to_string();
     for c in e.chain().filter(|c| !c.is::<BadInput>()) {
         let m = c.to_string();
+        if m == marker {
+            continue;
+        }
         if parts.last().is_some_and(|p| p.ends_with(&m)) {
             continue;
         }
@@ -227,9 +231,11 @@ impl core::fmt::Display for BadInput {
 }
 impl core::error::Error for BadInput {}
 
-/// 2 when the error chain says bad input, else 1.
+/// 2 when the error chain says bad input, else 1. (`anyhow` hides a
+/// context value inside its own wrapper, so `downcast_ref` is asked as well
+/// as every link of the chain.)
 pub fn exit_code(e: &anyhow::Error) -> i32 {
-    if e.chain().any(|c| c.is::<BadInput>()) {
+    if e.downcast_ref::<BadInput>().is_some() || e.chain().any(|c| c.is::<BadInput>()) {
         2
     } else {
         1

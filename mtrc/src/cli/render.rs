@@ -4,8 +4,8 @@
 //! A `.mtr` input is decoded with `mtrc::mtrfile::decode`; it holds the grid
 //! and the MTRs but no medial-axis graph or polygons, so it draws the
 //! `map`, `grid`, `mtr` and `overview` layers. A map input draws `map` and
-//! `grid` directly and computes the `ma` layer in memory (distance transform
-//! and medial axis, `--lambda`). The output format follows the extension
+//! `grid` directly and, for `ma`, `mtr` and `overview`, is first compiled in
+//! memory with `mtrc::compile` (`--lambda`), with a progress bar. The output format follows the extension
 //! of `-o`; the file is written atomically.
 use super::{MapArgs, Ui, bad_input, write_output};
 use anyhow::Context as _;
@@ -36,7 +36,8 @@ pub struct Args {
     /// Longer side of the map area in pixels (cells are at most 32 px).
     #[arg(long, default_value_t = 900, value_name = "PX")]
     pub size: u32,
-    /// Medial-axis pruning parameter λ for `--layer ma` on a map file.
+    /// Medial-axis parameter λ when a map file is compiled in memory
+    /// (layers ma, mtr, overview).
     #[arg(long, default_value_t = 2.0, value_name = "UNITS")]
     pub lambda: f64,
     #[command(flatten)]
@@ -135,33 +136,42 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
             map.grid.height,
             map.grid.free_count()
         ));
-        let graph = match layer {
-            Layer::Ma => {
-                let params = mtrc::medial_axis::MaParams::from_lambda(args.lambda);
-                params.validate().map_err(bad_input)?;
-                let bar = super::progress(ui, 2, "medial axis");
-                let df = mtrc::distance::distance_transform(&map.grid);
-                bar.inc(1);
-                let ma = mtrc::medial_axis::medial_axis(&map.grid, &df, &params);
-                bar.finish_and_clear();
-                Some(ma.graph)
-            }
-            Layer::Mtr | Layer::Overview => {
-                return Err(bad_input(anyhow::anyhow!(
-                    "{}: layer '{}' needs MTRs; compile the map first (`mtrc compile {} -o OUT.mtr`) and render the .mtr file",
-                    args.input.display(),
-                    layer.name(),
-                    args.input.display()
-                )));
-            }
+        let compiled = match layer {
             Layer::Map | Layer::Grid => None,
+            Layer::Ma | Layer::Mtr | Layer::Overview => {
+                let params = mtrc::model::CompileParams {
+                    lambda: args.lambda,
+                    ..Default::default()
+                };
+                let bar = super::progress(ui, 1, "compiling");
+                let report = |phase: &str, done: u64, total: u64| {
+                    bar.set_message(phase.to_string());
+                    bar.set_length(total.max(1));
+                    bar.set_position(done);
+                };
+                let c = mtrc::compile::compile_with_progress(&map, &params, &report)
+                    .with_context(|| format!("{}", args.input.display()))
+                    .map_err(bad_input)?;
+                bar.finish_and_clear();
+                ui.note(format_args!(
+                    "compiled in memory: {} MA edges, {} MTRs, coverage {:.2}%",
+                    c.graph.edges.len(),
+                    c.mtrs.len(),
+                    100.0 * c.stats.coverage()
+                ));
+                Some(c)
+            }
+        };
+        let (graph, mtrs) = match &compiled {
+            Some(c) => (Some(&c.graph), c.mtrs.as_slice()),
+            None => (None, &[][..]),
         };
         let scene = Scene {
             name: &map.name,
             grid: &map.grid,
             polygons: map.polygons.as_ref(),
-            graph: graph.as_ref(),
-            mtrs: &[],
+            graph,
+            mtrs,
         };
         render(&scene, &opts)
             .with_context(|| format!("{}", args.input.display()))

@@ -610,7 +610,7 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
     if layer == Layer::Mtr {
         // Triangle legend: s to the right, t downwards, only s <= t.
         let n = 16;
-        let cell = 4.5;
+        let cell = 5.0;
         let (x0, y0) = (MARGIN + 40.0, extra_y + 6.0);
         for i in 0..n {
             for j in i..n {
