@@ -112,7 +112,7 @@ fn write_png(path: &str, g: &Grid, ma: &mtrc::medial_axis::MedialAxis) -> Result
 fn main() -> Result<(), String> {
     let mut args = std::env::args().skip(1);
     let (mut lambda, mut runs, mut scale, mut png_out, mut maps) =
-        (2.0f64, 1usize, 1u32, None, Vec::new());
+        (1.0f64, 1usize, 1u32, None, Vec::new());
     while let Some(a) = args.next() {
         let mut val = |name: &str| args.next().ok_or(format!("{name} needs a value"));
         match a.as_str() {

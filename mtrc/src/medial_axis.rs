@@ -35,32 +35,50 @@
 //!    one loop per (non-ignored) obstacle hole and stays connected inside each
 //!    free component, also through passages too narrow to carry ridge cells.
 //!    A second pass thins the anchors to one cell, keeping end points.
-//! 4. **Spurs.** An edge from an end node to a junction is dropped when its
-//!    length is below [`MaParams::spur_factor`] × the clearance (distance to
-//!    the nearest obstacle) at the junction; repeated until none is left. A
-//!    junction never loses all but one of its edges this way, so a skeleton
-//!    never vanishes.
+//! 4. **Spurs.** An edge from an end node (clearance `r_e`) to a junction
+//!    (clearance `r_j`, graph degree ≥ 3) is dropped when its length `L`
+//!    satisfies `L < spur_factor·r_j + r_e` (it hardly leaves the junction's
+//!    clearance disc: wall bumps, shallow alcoves, the forks at a corridor's
+//!    dead end) or `L < spur_taper·(r_j − r_e)` (its clearance falls at
+//!    least as fast as into a right-angled corner: wall steps and convex
+//!    corners, all seen from the junction). Rounds repeat until nothing is
+//!    dropped; the shortest spurs go first and a junction never drops below
+//!    two edges in one round, so no skeleton vanishes. Dead-end corridors
+//!    (constant clearance, `L` large) are kept.
 //! 5. **Graph.** Skeleton cells with ≥ 3 skeleton 4-neighbours are junction
 //!    cells; 4-adjacent junction cells form one junction node (placed at its
-//!    cell of largest clearance); cells with one neighbour are end nodes;
-//!    chains of 2-neighbour cells between nodes are edges; a closed chain with
-//!    no node becomes one edge from and to a [`NodeKind::Loop`] node. Every
-//!    polyline vertex is a free cell centre and consecutive vertices are
-//!    4-neighbours (so also 8-neighbours, and no step crosses a pinch). Components whose skeleton is a single cell (free pockets
-//!    with clearance below the λ scale and no hole) have no edge and are
-//!    dropped from the skeleton.
+//!    cell of largest clearance), and a 2-neighbour cell between two
+//!    different junction nodes joins them (at most once per pair, so no loop
+//!    is lost); cells with one neighbour are end nodes; chains of
+//!    2-neighbour cells between nodes are edges; a closed chain with no node
+//!    becomes one edge from and to a [`NodeKind::Loop`] node. Each edge's
+//!    cells form a 4-connected chain ([`MedialAxis::edge_cells`]); its
+//!    polyline runs through the centres of those cells with the corner cell
+//!    of each staircase step left out ([`MedialAxis::polyline_cells`]), so
+//!    every vertex is a free cell centre, consecutive vertices are
+//!    8-neighbours and no diagonal step crosses a diagonal pinch. Components
+//!    whose skeleton is a single cell (free pockets with no ridge and no
+//!    hole) have no edge and are dropped from the skeleton.
+//!
+//! **λ default: 1 world unit** (= one target with the default cell size).
+//! A corridor one cell wide has wall centres 2 cells apart, so λ = 1 is the
+//! largest λ that still gives it a ridge; with λ = 2 (the first default)
+//! every corridor narrower than 3 cells lost its ridge and a maze of
+//! one-cell corridors had an empty graph. The hair that a small λ lets
+//! through is removed by step 4.
 //!
 //! Invariants kept: every skeleton cell is free; the skeleton is one cell
 //! thin (no simple non-end cell); each skeleton 4-component is one connected
-//! graph component; the output depends only on the inputs (all orders are
-//! fixed, no parallelism). Time: O(N) for steps 1, 2 and 5 and O(N log N)
-//! for the thinning (a binary heap keyed by exact integer distance), N = cells.
+//! graph component and the graph's cycle rank equals the number of
+//! non-ignored obstacle holes; the output depends only on the inputs (all
+//! orders are fixed, no parallelism). Time: O(N) for steps 2, 3 and 5 (the
+//! thinning uses a bucket queue over the exact integer squared distances;
+//! sorting those keys is O(N log N) but cheap), N = cells; step 1 adds one
+//! more distance transform when some obstacle is ignored.
 
 use crate::distance::{DistanceField, distance_transform};
 use crate::map::{Grid, Point};
 use crate::model::{MaEdge, MaNode, MedialGraph, NodeKind};
-use core::cmp::Reverse;
-use std::collections::BinaryHeap;
 
 /// Parameters of the approximate medial axis. All lengths in world units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -87,7 +105,7 @@ pub struct MaParams {
 
 impl Default for MaParams {
     fn default() -> Self {
-        MaParams::from_lambda(2.0)
+        MaParams::from_lambda(1.0)
     }
 }
 
@@ -102,12 +120,12 @@ pub struct MaParamsError {
 }
 
 impl MaParams {
-    /// The defaults for a given λ: `min_obstacle = λ`, `spur_factor = 1`,
+    /// The defaults for a given λ: `min_obstacle = 2λ`, `spur_factor = 1`,
     /// `spur_taper = 1.5`.
     pub fn from_lambda(lambda: f64) -> MaParams {
         MaParams {
             lambda,
-            min_obstacle: lambda,
+            min_obstacle: 2.0 * lambda,
             spur_factor: 1.0,
             spur_taper: 1.5,
         }
@@ -131,13 +149,13 @@ impl MaParams {
     /// Fields that fail [`MaParams::validate`] replaced by their defaults.
     fn sanitized(&self) -> MaParams {
         let ok = |v: f64| v.is_finite() && v >= 0.0;
-        let lambda = if ok(self.lambda) { self.lambda } else { 2.0 };
+        let lambda = if ok(self.lambda) { self.lambda } else { 1.0 };
         MaParams {
             lambda,
             min_obstacle: if ok(self.min_obstacle) {
                 self.min_obstacle
             } else {
-                lambda
+                2.0 * lambda
             },
             spur_factor: if ok(self.spur_factor) {
                 self.spur_factor
@@ -243,7 +261,26 @@ impl Dims {
     }
     #[inline]
     fn mask(&self, fg: &[bool], i: usize) -> u8 {
+        let (c, r) = (i % self.w, i / self.w);
         let mut m = 0u8;
+        if c > 0 && r > 0 && c + 1 < self.w && r + 1 < self.h {
+            // Interior: no bounds checks on the offsets.
+            let w = self.w;
+            let at = [
+                i + 1,
+                i + 1 - w,
+                i - w,
+                i - w - 1,
+                i - 1,
+                i + w - 1,
+                i + w,
+                i + w + 1,
+            ];
+            for (k, &j) in at.iter().enumerate() {
+                m |= (fg[j] as u8) << k;
+            }
+            return m;
+        }
         for k in 0..8 {
             if let Some(j) = self.nb(i, k)
                 && fg[j]
@@ -362,6 +399,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
 
     // Step 4: spur pruning, then the final graph.
     let mut ex = extract(grid, dims, &skel, &work_df);
+    let spur_key: Vec<u64> = work_df.dist2.iter().map(|&d| d as u64 + 1).collect();
     for _round in 0..64 {
         if params.spur_factor <= 0.0 && params.spur_taper <= 0.0 {
             break;
@@ -386,7 +424,9 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
             let end = if j == e.a { e.b } else { e.a };
             let r_j = work_df.dist2[ex.node_cells[j as usize] as usize].sqrt() * cs;
             let r_end = work_df.dist2[ex.node_cells[end as usize] as usize].sqrt() * cs;
-            if e.length < params.spur_factor * r_j || e.length < params.spur_taper * (r_j - r_end) {
+            if e.length < params.spur_factor * r_j + r_end
+                || e.length < params.spur_taper * (r_j - r_end)
+            {
                 cand.push((j, e.length, ei));
             }
         }
@@ -407,7 +447,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
                 }
             }
         }
-        thin(&mut skel, dims, &ex_key(&work_df), None, true, &simple);
+        thin(&mut skel, dims, &spur_key, None, true, &simple);
         remove_isolated(&mut skel, dims);
         ex = extract(grid, dims, &skel, &work_df);
     }
@@ -421,10 +461,6 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
         ridge,
         ignored_obstacles,
     }
-}
-
-fn ex_key(df: &DistanceField) -> Vec<u64> {
-    df.dist2.iter().map(|&d| d as u64 + 1).collect()
 }
 
 /// Bounding box of one 8-connected obstacle component.
@@ -540,39 +576,65 @@ fn thin(
 ) {
     let n = d.w * d.h;
     let is_anchor = |i: usize| anchor.is_some_and(|a| a[i]);
+    // Bucket queue over the distinct keys of the foreground (exact integer
+    // keys, so the order is fixed): a cell re-queued with a key below the
+    // current level goes into the current bucket. Within a bucket, FIFO.
+    let mut levels: Vec<u64> = (0..n).filter(|&i| fg[i]).map(|i| key[i]).collect();
+    levels.sort_unstable();
+    levels.dedup();
+    let level_of = |i: usize| levels.partition_point(|&k| k < key[i]);
+    let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); levels.len()];
     let mut inq = vec![false; n];
-    let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
     for i in 0..n {
         if fg[i] && !is_anchor(i) {
             let m = d.mask(fg, i);
             // Only border cells (an 8-neighbour in the background) can be simple.
             if m != 0xFF {
                 inq[i] = true;
-                heap.push(Reverse((key[i], i as u32)));
+                buckets[level_of(i)].push(i as u32);
             }
         }
     }
-    while let Some(Reverse((_, i))) = heap.pop() {
-        let i = i as usize;
-        inq[i] = false;
-        if !fg[i] {
-            continue;
-        }
-        let m = d.mask(fg, i);
-        if !simple[m as usize] || (keep_ends && deg4(m) <= 1) {
-            continue;
-        }
-        fg[i] = false;
-        for k in 0..8 {
-            if let Some(j) = d.nb(i, k)
-                && fg[j]
-                && !is_anchor(j)
-                && !inq[j]
-            {
-                inq[j] = true;
-                heap.push(Reverse((key[j], j as u32)));
+    // Cells re-queued below the current level: processed first (LIFO), as a
+    // priority queue would.
+    let mut urgent: Vec<u32> = Vec::new();
+    for cur in 0..levels.len() {
+        let mut head = 0;
+        loop {
+            let i = if let Some(i) = urgent.pop() {
+                i as usize
+            } else if head < buckets[cur].len() {
+                head += 1;
+                buckets[cur][head - 1] as usize
+            } else {
+                break;
+            };
+            inq[i] = false;
+            if !fg[i] {
+                continue;
+            }
+            let m = d.mask(fg, i);
+            if !simple[m as usize] || (keep_ends && deg4(m) <= 1) {
+                continue;
+            }
+            fg[i] = false;
+            for k in 0..8 {
+                if let Some(j) = d.nb(i, k)
+                    && fg[j]
+                    && !is_anchor(j)
+                    && !inq[j]
+                {
+                    inq[j] = true;
+                    let l = level_of(j);
+                    if l < cur {
+                        urgent.push(j as u32);
+                    } else {
+                        buckets[l].push(j as u32);
+                    }
+                }
             }
         }
+        buckets[cur] = Vec::new();
     }
 }
 
@@ -613,22 +675,73 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
     let mut clusters: Vec<Vec<u32>> = Vec::new();
     let center = |i: u32| -> Point { grid.center(i % grid.width, i / grid.width) };
 
+    // Junction cells: ≥ 3 skeleton 4-neighbours, plus "bridge" cells: a
+    // 2-neighbour cell between two different junction clusters joins them
+    // into one (never two bridges between the same pair, which would close
+    // a loop and change the cycle rank).
+    let mut jcell: Vec<bool> = (0..n).map(|i| skel[i] && deg[i] >= 3).collect();
+    {
+        let mut uf: Vec<u32> = (0..n as u32).collect();
+        fn find(uf: &mut [u32], x: u32) -> u32 {
+            let mut x = x;
+            while uf[x as usize] != x {
+                uf[x as usize] = uf[uf[x as usize] as usize];
+                x = uf[x as usize];
+            }
+            x
+        }
+        for i in 0..n {
+            if jcell[i] {
+                for k in [0usize, 6] {
+                    if let Some(j) = d.nb(i, k)
+                        && jcell[j]
+                    {
+                        let (a, b) = (find(&mut uf, i as u32), find(&mut uf, j as u32));
+                        uf[a.max(b) as usize] = a.min(b);
+                    }
+                }
+            }
+        }
+        for i in 0..n {
+            if !skel[i] || deg[i] != 2 {
+                continue;
+            }
+            let mut nbs = [0usize; 4];
+            let mut cnt = 0;
+            for k in FOUR {
+                if let Some(j) = d.nb(i, k)
+                    && skel[j]
+                {
+                    nbs[cnt] = j;
+                    cnt += 1;
+                }
+            }
+            if cnt == 2 && deg[nbs[0]] >= 3 && deg[nbs[1]] >= 3 {
+                let (a, b) = (find(&mut uf, nbs[0] as u32), find(&mut uf, nbs[1] as u32));
+                if a != b {
+                    uf[a.max(b) as usize] = a.min(b);
+                    jcell[i] = true;
+                    uf[i] = a.min(b);
+                }
+            }
+        }
+    }
+
     for s in 0..n {
-        if !skel[s] || deg[s] == 2 || deg[s] == 0 || node_of[s] != u32::MAX {
+        if !skel[s] || deg[s] == 0 || node_of[s] != u32::MAX || (deg[s] == 2 && !jcell[s]) {
             continue;
         }
         let id = nodes.len() as u32;
         let mut cells = vec![s as u32];
         node_of[s] = id;
-        let kind = if deg[s] >= 3 {
+        let kind = if jcell[s] {
             let mut head = 0;
             while head < cells.len() {
                 let i = cells[head] as usize;
                 head += 1;
                 for k in FOUR {
                     if let Some(j) = d.nb(i, k)
-                        && skel[j]
-                        && deg[j] >= 3
+                        && jcell[j]
                         && node_of[j] == u32::MAX
                     {
                         node_of[j] = id;
@@ -714,9 +827,8 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
     };
 
     for nid in 0..nodes.len() as u32 {
-        let cluster = clusters[nid as usize].clone();
         let rep = node_cells[nid as usize];
-        for &u in &cluster {
+        for &u in &clusters[nid as usize] {
             for k in FOUR {
                 let Some(v) = d.nb(u as usize, k) else {
                     continue;

@@ -86,7 +86,7 @@ pub struct CompileParams {
 
 impl Default for CompileParams {
     fn default() -> Self {
-        CompileParams { lambda: 2.0, threads: None }
+        CompileParams { lambda: 1.0, threads: None }
     }
 }
 
