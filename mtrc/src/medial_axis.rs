@@ -120,12 +120,12 @@ pub struct MaParamsError {
 }
 
 impl MaParams {
-    /// The defaults for a given λ: `min_obstacle = 2λ`, `spur_factor = 1`,
+    /// The defaults for a given λ: `min_obstacle = λ`, `spur_factor = 1`,
     /// `spur_taper = 1.5`.
     pub fn from_lambda(lambda: f64) -> MaParams {
         MaParams {
             lambda,
-            min_obstacle: 2.0 * lambda,
+            min_obstacle: lambda,
             spur_factor: 1.0,
             spur_taper: 1.5,
         }
@@ -155,7 +155,7 @@ impl MaParams {
             min_obstacle: if ok(self.min_obstacle) {
                 self.min_obstacle
             } else {
-                2.0 * lambda
+                lambda
             },
             spur_factor: if ok(self.spur_factor) {
                 self.spur_factor
@@ -1319,11 +1319,14 @@ pub(crate) mod tests {
     #[test]
     fn small_obstacles_are_ignored_unless_asked() {
         let mut g = room(40, 30);
-        block(&mut g, 10, 10, 11, 11); // 2×2: small for λ = 2
+        block(&mut g, 10, 10, 11, 11); // 2×2: small for λ = 2, not for λ = 1
         block(&mut g, 25, 15, 25, 15); // single cell
-        let ma = run(&g, &MaParams::default());
+        let ma = run(&g, &MaParams::from_lambda(2.0));
         assert_eq!(ma.ignored_obstacles, 2);
         assert_eq!(cycle_rank(&ma.graph), 0);
+        let ma = run(&g, &MaParams::default());
+        assert_eq!(ma.ignored_obstacles, 1);
+        assert_eq!(cycle_rank(&ma.graph), 1);
         let keep_all = MaParams {
             min_obstacle: 0.0,
             ..MaParams::default()
