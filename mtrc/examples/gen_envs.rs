@@ -6,8 +6,8 @@
 //! xorshift generator and fixed-precision coordinates, so the files are the
 //! same bytes on every run. The design choices (sizes, gaps, why) are in
 //! `maps/README.md`.
-use std::f64::consts::{PI, TAU};
-use std::fmt::Write as _;
+use core::f64::consts::{PI, TAU};
+use core::fmt::Write as _;
 use std::path::PathBuf;
 
 type P = [f64; 2];

@@ -17,8 +17,15 @@ use crate::error::{Hint, ReadError};
 use crate::map::Grid;
 
 /// Splits into lines with their 1-based numbers, without `\n` / `\r\n`.
+/// A final `\n` ends the last line; it does not start an empty one.
 fn lines(bytes: &[u8]) -> impl Iterator<Item = (u32, &[u8])> {
-    bytes.split(|b| *b == b'\n').enumerate().map(|(i, l)| {
+    let body = bytes.strip_suffix(b"\n").unwrap_or(bytes);
+    let parts = if body.is_empty() && bytes.len() <= 1 {
+        None
+    } else {
+        Some(body.split(|b| *b == b'\n'))
+    };
+    parts.into_iter().flatten().enumerate().map(|(i, l)| {
         let l = l.strip_suffix(b"\r").unwrap_or(l);
         ((i + 1) as u32, l)
     })
@@ -69,8 +76,15 @@ fn keyed(name: &str, ln: u32, line: &[u8], key: &str) -> Result<Option<(u64, u32
 pub fn parse(name: &str, bytes: &[u8], cs: f64) -> Result<Grid, ReadError> {
     let mut it = lines(bytes).peekable();
     let eof_at = |what: &str| {
-        let n = bytes.split(|b| *b == b'\n').count() as u32;
-        ReadError::at(name, n, 1, format!("expected {what}, found end of file"))
+        // The position just past the last byte.
+        let line = bytes.iter().filter(|b| **b == b'\n').count() as u32 + 1;
+        let col = bytes.iter().rev().take_while(|b| **b != b'\n').count() as u32 + 1;
+        ReadError::at(
+            name,
+            line,
+            col,
+            format!("expected {what}, found end of file"),
+        )
     };
     // type octile
     let (ln, l) = it.next().ok_or_else(|| eof_at("'type octile'"))?;

@@ -58,7 +58,7 @@ pub fn parse(name: &str, bytes: &[u8], cs: f64) -> Result<Grid, ReadError> {
                                 format!(
                                     "expected coordinate {} of a vertex as a finite number, found '{}'",
                                     "xyz".as_bytes()[k] as char,
-                                    String::from_utf8_lossy(t)
+                                    t.escape_ascii()
                                 ),
                             ));
                         }
@@ -88,7 +88,7 @@ pub fn parse(name: &str, bytes: &[u8], cs: f64) -> Result<Grid, ReadError> {
                                 c,
                                 format!(
                                     "expected a vertex index 1..{n} (or -1..-{n}), found '{}'",
-                                    String::from_utf8_lossy(t)
+                                    t.escape_ascii()
                                 ),
                             ));
                         }

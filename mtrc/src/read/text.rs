@@ -16,12 +16,15 @@ pub(crate) struct Tok<'a> {
 impl Tok<'_> {
     /// The token as text for messages (lossy for non-UTF-8).
     pub fn show(&self) -> String {
-        let s = String::from_utf8_lossy(self.text);
-        if s.chars().count() > 40 {
-            format!("'{}…'", s.chars().take(40).collect::<String>())
+        // Non-ASCII bytes are shown escaped (`\xff`), so the message is
+        // always plain ASCII whatever the input.
+        let cut = &self.text[..self.text.len().min(40)];
+        let more = if cut.len() < self.text.len() {
+            "..."
         } else {
-            format!("'{s}'")
-        }
+            ""
+        };
+        format!("'{}{more}'", cut.escape_ascii())
     }
 }
 
