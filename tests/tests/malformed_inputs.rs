@@ -387,3 +387,59 @@ fn truncated_bundled_maps_never_panic() {
     }
     assert!(errors > 100, "{errors}");
 }
+
+#[test]
+fn byte_mutated_bundled_maps_never_panic() {
+    // Deterministic mutations: overwrite, insert or delete one byte (and
+    // sometimes a burst of 8) at pseudo-random places, then read.
+    let maps = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../maps");
+    let mut files = vec![];
+    for d in [maps.clone(), maps.join("external")] {
+        for e in std::fs::read_dir(d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_file() && !matches!(p.extension().and_then(|x| x.to_str()), Some("md" | "png"))
+            {
+                files.push(p);
+            }
+        }
+    }
+    files.sort();
+    let mut state = 0x1234_5678_9abc_def0u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let specials = [b'\0', b'\n', b'-', b'9', b'e', b'.', b'@', b'[', b'"', 0xff];
+    let mut outcomes = [0usize; 2];
+    for p in files {
+        let bytes = std::fs::read(&p).unwrap();
+        let name = p.display().to_string();
+        let f = detect_format(&name, &bytes).unwrap();
+        for _ in 0..40 {
+            let mut b = bytes.clone();
+            let burst = if next() % 4 == 0 { 8 } else { 1 };
+            for _ in 0..burst {
+                if b.is_empty() {
+                    break;
+                }
+                let i = (next() % b.len() as u64) as usize;
+                let v = specials[(next() % specials.len() as u64) as usize];
+                match next() % 3 {
+                    0 => b[i] = v,
+                    1 => b.insert(i, v),
+                    _ => {
+                        b.remove(i);
+                    }
+                }
+            }
+            let r = read_map_bytes(&name, &b, f, &ReadOptions::default());
+            outcomes[r.is_ok() as usize] += 1;
+            if let Err(e) = r {
+                assert!(e.to_string().starts_with(&name), "{e}");
+            }
+        }
+    }
+    assert!(outcomes[0] > 50 && outcomes[1] > 10, "{outcomes:?}");
+}

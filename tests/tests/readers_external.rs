@@ -63,3 +63,37 @@ fn every_external_map_reads() {
     }
     assert!(read >= 30, "read only {read} files");
 }
+
+/// The Polyanya polygonisation of DAO `arena` rasterizes back to the Moving
+/// AI grid it came from (with the rule's "edges on grid lines block
+/// nothing"), an end-to-end check of the rasterizer on real data.
+#[test]
+fn polygonised_arena_rasterizes_to_the_original_grid() {
+    let Some(dir) = external_dir() else {
+        eprintln!("no shared external maps here; skipping");
+        return;
+    };
+    let o = ReadOptions::default();
+    let grid = read_map(&dir.join("kei18-mapf-ir/arena.map"), &o)
+        .unwrap()
+        .grid;
+    let poly = read_map(&dir.join("eggeek-nav-mesh-oknn/arena.poly"), &o)
+        .unwrap()
+        .grid;
+    let (dx, dy) = (poly.origin[0] as i64, poly.origin[1] as i64);
+    let mut differ = vec![];
+    for r in 0..poly.height {
+        for c in 0..poly.width {
+            let want = grid.is_blocked(c as i64 + dx, r as i64 + dy);
+            if poly.blocked[poly.index(c, r)] != want {
+                differ.push((c, r));
+            }
+        }
+    }
+    assert!(
+        differ.is_empty(),
+        "{} cells differ: {:?}",
+        differ.len(),
+        &differ[..differ.len().min(20)]
+    );
+}
