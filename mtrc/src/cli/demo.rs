@@ -1,9 +1,114 @@
-//! `mtrc demo` (being built).
+//! `mtrc demo [--out DIR]`: the tour. Compiles the four bundled maps, runs
+//! the quick Fig. 6 experiment (every camera, every environment), draws a
+//! replay of the MTR camera, and prints what each output is and where it is.
 use super::Ui;
+use super::experiment::{BUNDLED, bundled_map, run_named};
+use anyhow::Context;
+use std::path::PathBuf;
+use std::time::Instant;
 
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Output folder.
+    #[arg(long, short, default_value = "demo-out")]
+    pub out: PathBuf,
+    /// Steps per run of the short experiment.
+    #[arg(long, default_value_t = 150)]
+    pub steps: u32,
+}
 
-pub fn run(_args: Args, _ui: Ui) -> anyhow::Result<()> {
-    anyhow::bail!("`mtrc demo` is not built yet")
+pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
+    let t0 = Instant::now();
+    let out = &a.out;
+    std::fs::create_dir_all(out.join("maps"))
+        .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+    println!("MTR camera demo — following a group of targets among obstacles (Vo & Lien 2010).\n");
+    println!(
+        "1. Compiling the four bundled environments into .mtr files (medial axis → monotonic tracking regions):"
+    );
+    let mut mtr_paths = Vec::new();
+    for stem in BUNDLED {
+        let src = bundled_map(stem)?;
+        let t = Instant::now();
+        let map = mtrc::read::read_map(&src, &mtrc::read::ReadOptions::default())
+            .map_err(super::bad_input)?;
+        let compiled = mtrc::compile::compile(&map, &mtrc::model::CompileParams::default())
+            .with_context(|| format!("{}: cannot compile", src.display()))?;
+        let bytes = mtrc::mtrfile::to_bytes(&compiled);
+        let dst = out.join("maps").join(format!("{stem}.mtr"));
+        super::write_output(&dst, &bytes)?;
+        println!(
+            "   {:<8} {:>4}×{:<4} cells, {:>4} MTRs, {:>5.1}% of free space covered, {:>7} bytes, {:.2} s  → {}",
+            stem,
+            compiled.grid.width,
+            compiled.grid.height,
+            compiled.mtrs.len(),
+            100.0 * compiled.stats.coverage(),
+            bytes.len(),
+            t.elapsed().as_secs_f64(),
+            dst.display()
+        );
+        mtr_paths.push(dst);
+    }
+    println!(
+        "\n2. A short version of the paper's Fig. 6: 50 targets, 7 cameras, 4 environments, 2 runs × {} steps each.",
+        a.steps
+    );
+    println!(
+        "   (The paper's protocol is 32 runs × 10,000 steps: `mtrc experiment fig6 --out DIR`.)"
+    );
+    let files = run_named("fig6", &mtr_paths, 2, a.steps, 1, &[], true, out, ui)?;
+    let md = std::fs::read_to_string(&files[1]).unwrap_or_default();
+    let table: String = md
+        .split("## ")
+        .nth(1)
+        .map(|s| {
+            s.lines()
+                .skip(2)
+                .take_while(|l| l.starts_with('|'))
+                .collect::<Vec<_>>()
+                .join("\n")
+        })
+        .unwrap_or_default();
+    println!(
+        "\n   Normalized visibility (fraction of target-steps the camera sees; higher is better):\n"
+    );
+    for l in table.lines() {
+        println!("   {l}");
+    }
+    println!(
+        "\n   Cameras: reactive = centre what you see; io-k = sample k predicted futures; var = disc roadmap with"
+    );
+    println!(
+        "   occlusion risk; mtr = the runtime planner on the compiled MTRs (mtr-noghost: without ghost targets);"
+    );
+    println!("   upper = the MTR planner with no speed limit (an upper bound).");
+    println!("\n3. A replay of the MTR camera following the group in `islands`:");
+    let islands = &mtr_paths[2];
+    let svg = out.join("replay-islands-mtr.svg");
+    let png = out.join("replay-islands-mtr.png");
+    let r = super::replay::replay(islands, "mtr", 1200, 1, 50, 0.5, None, &svg, ui)?;
+    super::replay::replay(islands, "mtr", 1200, 1, 50, 0.5, Some(12), &png, ui)?;
+    println!(
+        "   visibility over the run {:.3}; blue dots = targets the camera sees, hollow = hidden, orange rings = ghost",
+        r.visibility
+    );
+    println!(
+        "   targets (where the planner guesses hidden ones are), red = camera and its view cone, blue line = the"
+    );
+    println!(
+        "   supporting path of the MTR the camera follows, green × = the group's goal (unknown to the camera)."
+    );
+    println!("\nOutputs:");
+    println!("   table   {}", files[1].display());
+    println!("   data    {}", files[0].display());
+    println!("   plot    {}", files[2].display());
+    println!("   replay  {} (animated, open in a browser)", svg.display());
+    println!("   frames  {}", png.display());
+    println!("   maps    {}", out.join("maps").display());
+    println!(
+        "\nDone in {:.1} s. Full results and the comparison with the paper: RESULTS.md.",
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(())
 }

@@ -1,9 +1,241 @@
-//! `mtrc experiment` (being built).
+//! `mtrc experiment fig6|fig7|fig8a|fig8b|maps`: runs one of the paper's
+//! experiments (section 9.2) with the simulator and writes
+//! `DIR/<name>.csv`, `DIR/<name>.md` and `DIR/<name>.svg`.
+//!
+//! Maps: `fig*` use the four bundled environments (`maps/disc.*`,
+//! `maps/bars.*`, `maps/islands.*`, `maps/rss.*`), `maps` uses four real game
+//! maps (`maps/external/…`); `--map` replaces either list. A map file is
+//! compiled with the default parameters (a `.mtr` file is used as it is) and
+//! the simulator gets only the `.mtr` bytes. Protocol: the paper's 32 runs ×
+//! 10,000 steps per data point by default; `--quick` is 2 runs × 150 steps
+//! and fewer sweep points (same table shape), for tests and CI.
 use super::Ui;
+use anyhow::{Context, bail};
+use mtr_sim::experiment::{CameraKind, ExperimentSpec, Scene, SimParams, preset, run_experiment};
+use mtr_sim::mtr::MtrScene;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// The bundled environments of Fig. 5.
+pub const BUNDLED: [&str; 4] = ["disc", "bars", "islands", "rss"];
+/// The real game maps of the `maps` experiment (under `maps/external/`).
+pub const EXTERNAL: [&str; 4] = [
+    "arena.map",
+    "den520d.map",
+    "AR0011SR.map",
+    "battleground.map",
+];
 
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Which experiment: fig6, fig7, fig8a, fig8b or maps.
+    pub name: String,
+    /// Small preset (2 runs × 150 steps, 3 sweep points) that finishes in well under a minute.
+    #[arg(long)]
+    pub quick: bool,
+    /// Runs per data point (default 32; 2 with --quick).
+    #[arg(long)]
+    pub runs: Option<u32>,
+    /// Steps per run (default 10000; 150 with --quick).
+    #[arg(long)]
+    pub steps: Option<u32>,
+    /// Experiment seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output folder.
+    #[arg(long, short)]
+    pub out: PathBuf,
+    /// Maps to use instead of the experiment's default list (map files or .mtr files).
+    #[arg(long = "map")]
+    pub maps: Vec<PathBuf>,
+    /// Only these cameras (comma separated: reactive,io-25,io-50,var,mtr,mtr-noghost,upper).
+    #[arg(long, value_delimiter = ',')]
+    pub cameras: Vec<String>,
+    /// Worker threads (default: all cores). Results do not depend on it, timings do.
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
 
-pub fn run(_args: Args, _ui: Ui) -> anyhow::Result<()> {
-    anyhow::bail!("`mtrc experiment` is not built yet")
+/// The repository's `maps/` folder: `./maps` if it exists, else the one next to this crate.
+pub fn maps_dir() -> PathBuf {
+    let here = PathBuf::from("maps");
+    if here.is_dir() {
+        return here;
+    }
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("maps")
+}
+
+/// Finds `maps/<stem>.<ext>` for a bundled environment (any map format, not `.mtr`).
+pub fn bundled_map(stem: &str) -> anyhow::Result<PathBuf> {
+    let dir = maps_dir();
+    let mut found: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .with_context(|| format!("{}: cannot list the bundled maps", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_stem().is_some_and(|s| s == stem)
+                && p.extension()
+                    .is_some_and(|e| e != "mtr" && e != "png" && e != "svg" && e != "md")
+        })
+        .collect();
+    found.sort();
+    found
+        .into_iter()
+        .next()
+        .with_context(|| format!("{}: no bundled map `{stem}.*`", dir.display()))
+}
+
+/// Loads a map for the simulator: a `.mtr` file as it is, any other map
+/// file read and compiled with the default parameters.
+pub fn load_scene(path: &Path, ui: Ui) -> anyhow::Result<MtrScene> {
+    let name = path.file_stem().map_or_else(
+        || path.display().to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    );
+    let bytes = if path.extension().is_some_and(|e| e == "mtr") {
+        std::fs::read(path)
+            .with_context(|| format!("{}: cannot read", path.display()))
+            .map_err(super::bad_input)?
+    } else {
+        let t0 = Instant::now();
+        let map = mtrc::read::read_map(path, &mtrc::read::ReadOptions::default())
+            .map_err(super::bad_input)?;
+        let compiled = mtrc::compile::compile(&map, &mtrc::model::CompileParams::default())
+            .with_context(|| format!("{}: cannot compile", path.display()))?;
+        ui.note(format!(
+            "compiled {} in {:.1} s ({} MTRs)",
+            path.display(),
+            t0.elapsed().as_secs_f64(),
+            compiled.mtrs.len()
+        ));
+        mtrc::mtrfile::to_bytes(&compiled)
+    };
+    MtrScene::new(name, bytes).map_err(|e| super::bad_input(anyhow::anyhow!(e)))
+}
+
+/// The default maps of an experiment.
+pub fn default_maps(name: &str) -> anyhow::Result<Vec<PathBuf>> {
+    if name == "maps" {
+        let dir = maps_dir().join("external");
+        Ok(EXTERNAL.iter().map(|f| dir.join(f)).collect())
+    } else {
+        BUNDLED.iter().map(|s| bundled_map(s)).collect()
+    }
+}
+
+/// Runs an experiment and writes its files; returns the paths written.
+#[allow(clippy::too_many_arguments)]
+pub fn run_named(
+    name: &str,
+    maps: &[PathBuf],
+    runs: u32,
+    steps: u32,
+    seed: u64,
+    cameras: &[String],
+    quick: bool,
+    out: &Path,
+    ui: Ui,
+) -> anyhow::Result<Vec<PathBuf>> {
+    let Some(_) = preset(name, 0, quick) else {
+        return Err(super::bad_input(anyhow::anyhow!(
+            "unknown experiment `{name}` (expected fig6, fig7, fig8a, fig8b or maps)"
+        )));
+    };
+    let mut filter = Vec::new();
+    for c in cameras {
+        filter.push(
+            CameraKind::parse(c)
+                .with_context(|| format!("unknown camera `{c}`"))
+                .map_err(super::bad_input)?,
+        );
+    }
+    let t0 = Instant::now();
+    let scenes: Vec<MtrScene> = maps
+        .iter()
+        .map(|p| load_scene(p, ui))
+        .collect::<anyhow::Result<_>>()?;
+    ui.note(format!("maps ready in {:.1} s", t0.elapsed().as_secs_f64()));
+    let (mut scenarios, sweep) = preset(name, scenes.len(), quick).expect("checked above");
+    if !filter.is_empty() {
+        scenarios.retain(|s| filter.contains(&s.camera));
+    }
+    let spec = ExperimentSpec {
+        name: name.into(),
+        scenarios,
+        runs,
+        steps,
+        seed,
+        sim: SimParams::default(),
+    };
+    let refs: Vec<&dyn Scene> = scenes.iter().map(|s| s as &dyn Scene).collect();
+    let bar = super::progress(ui, (spec.scenarios.len() as u64) * runs as u64, name);
+    let t1 = Instant::now();
+    let rows = run_experiment(&refs, &spec, &|d, _| bar.set_position(d))?;
+    bar.finish_and_clear();
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+    let title = format!(
+        "{name}: normalized visibility, {runs} runs × {steps} steps per point (seed {seed})"
+    );
+    let files = [
+        (out.join(format!("{name}.csv")), mtr_sim::report::csv(&rows)),
+        (
+            out.join(format!("{name}.md")),
+            mtr_sim::report::markdown(&title, &rows, sweep),
+        ),
+        (
+            out.join(format!("{name}.svg")),
+            mtr_sim::report::svg(&title, &rows, sweep),
+        ),
+    ];
+    for (p, s) in &files {
+        super::write_output(p, s.as_bytes())?;
+    }
+    ui.summary(format!(
+        "{name}: {} data points × {runs} runs × {steps} steps in {:.1} s",
+        rows.len(),
+        t1.elapsed().as_secs_f64()
+    ));
+    Ok(files.into_iter().map(|(p, _)| p).collect())
+}
+
+pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
+    let runs = args.runs.unwrap_or(if args.quick { 2 } else { 32 });
+    let steps = args.steps.unwrap_or(if args.quick { 150 } else { 10_000 });
+    if runs == 0 || steps == 0 {
+        bail!(super::bad_input(anyhow::anyhow!(
+            "--runs and --steps must be at least 1"
+        )));
+    }
+    let maps = if args.maps.is_empty() {
+        default_maps(&args.name)?
+    } else {
+        args.maps.clone()
+    };
+    let go = || {
+        run_named(
+            &args.name,
+            &maps,
+            runs,
+            steps,
+            args.seed,
+            &args.cameras,
+            args.quick,
+            &args.out,
+            ui,
+        )
+    };
+    let files = match args.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()
+            .context("cannot start the worker threads")?
+            .install(go)?,
+        None => go()?,
+    };
+    for f in files {
+        println!("{}", f.display());
+    }
+    Ok(())
 }

@@ -1,9 +1,174 @@
-//! `mtrc replay` (being built).
+//! `mtrc replay MAP [--camera mtr] [--steps N] [--seed S] -o OUT.svg|OUT.png`:
+//! runs one simulation and draws it — an animated SVG (`.svg`, loops in a
+//! browser) or a strip of PNG frames (`.png`). Frames show obstacles, the
+//! targets (filled when the camera sees them, hollow when not), ghost
+//! targets (orange rings), the camera and its view cone, the path it
+//! follows (for MTR cameras the supporting path of its current MTR, via
+//! `MtrMap::path_vertices`), and the flock's goal (which the camera does
+//! not know).
 use super::Ui;
+use super::experiment::load_scene;
+use anyhow::Context;
+use mtr_sim::experiment::{CameraKind, Scene, SimParams, make_camera, roadmap_for, run_seed};
+use mtr_sim::flock::FlockParams;
+use mtr_sim::run::{Frame, RunConfig, run as run_sim};
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// The map: a map file (compiled on the fly) or a `.mtr` file.
+    pub map: PathBuf,
+    /// Camera: reactive, io-25, io-50, var, mtr, mtr-noghost or upper.
+    #[arg(long, default_value = "mtr")]
+    pub camera: String,
+    /// Steps to simulate.
+    #[arg(long, default_value_t = 1200)]
+    pub steps: u32,
+    /// Seed (same seed, same flock, whatever the camera).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Number of targets.
+    #[arg(long, default_value_t = 50)]
+    pub targets: u32,
+    /// Target max speed / camera max speed.
+    #[arg(long, default_value_t = 0.5)]
+    pub speed_ratio: f32,
+    /// Frames to draw (default 120 for SVG, 12 for PNG), evenly spaced over the run.
+    #[arg(long)]
+    pub frames: Option<u32>,
+    /// Output file, `.svg` (animated) or `.png` (strip of frames).
+    #[arg(short, long)]
+    pub out: PathBuf,
+}
 
-pub fn run(_args: Args, _ui: Ui) -> anyhow::Result<()> {
-    anyhow::bail!("`mtrc replay` is not built yet")
+/// What a replay run produced.
+#[derive(Debug)]
+pub struct ReplayResult {
+    pub visibility: f64,
+}
+
+/// Runs and draws one replay.
+#[allow(clippy::too_many_arguments)]
+pub fn replay(
+    map: &Path,
+    camera: &str,
+    steps: u32,
+    seed: u64,
+    targets: u32,
+    speed_ratio: f32,
+    frames: Option<u32>,
+    out: &Path,
+    ui: Ui,
+) -> anyhow::Result<ReplayResult> {
+    let kind = CameraKind::parse(camera)
+        .with_context(|| format!("unknown camera `{camera}`"))
+        .map_err(super::bad_input)?;
+    let png = match out.extension().and_then(|e| e.to_str()) {
+        Some("svg") => false,
+        Some("png") => true,
+        _ => {
+            return Err(super::bad_input(anyhow::anyhow!(
+                "{}: the output must end in .svg or .png",
+                out.display()
+            )));
+        }
+    };
+    if steps == 0 || targets == 0 || !(speed_ratio > 0.0 && speed_ratio.is_finite()) {
+        return Err(super::bad_input(anyhow::anyhow!(
+            "--steps and --targets must be at least 1 and --speed-ratio positive"
+        )));
+    }
+    let scene = load_scene(map, ui)?;
+    let sim = SimParams::default();
+    let roadmap = if kind == CameraKind::Var {
+        Some(roadmap_for(&scene, &sim, seed)?)
+    } else {
+        None
+    };
+    let loaded = scene
+        .load()
+        .map_err(|e| anyhow::anyhow!("{}: {e}", map.display()))?;
+    let env = loaded.env();
+    let cam = sim.camera(env.cell_size(), speed_ratio);
+    let cfg = RunConfig {
+        flock: FlockParams::new(targets, cam.target_speed),
+        camera: cam,
+        steps,
+        seed: run_seed(seed, scene.name(), 0),
+    };
+    let nframes = frames.unwrap_or(if png { 12 } else { 120 }).clamp(1, steps);
+    let every = (steps / nframes).max(1);
+    let mut recorded: Vec<Frame> = Vec::new();
+    let mut rec = |f: &Frame| {
+        if f.step.is_multiple_of(every) && recorded.len() < nframes as usize {
+            recorded.push(f.clone());
+        }
+    };
+    let mut missing = false;
+    let res = run_sim(
+        env,
+        &cfg,
+        |start| match make_camera(
+            kind,
+            &*loaded,
+            roadmap.as_ref(),
+            &cam,
+            &sim,
+            start,
+            cfg.seed,
+        ) {
+            Some(c) => c,
+            None => {
+                missing = true;
+                Box::new(mtr_sim::camera::Still)
+            }
+        },
+        Some(&mut rec),
+    )
+    .map_err(|e| anyhow::anyhow!("{}: {e}", map.display()))?;
+    if missing {
+        anyhow::bail!(
+            "{}: camera `{camera}` is not available for this map",
+            map.display()
+        );
+    }
+    let title = format!(
+        "{} · camera {} · {} targets · speed ratio {} · seed {} · visibility {:.3}",
+        scene.name(),
+        kind.name(),
+        targets,
+        speed_ratio,
+        seed,
+        res.visibility
+    );
+    let bytes = if png {
+        mtr_sim::replay::png_strip(env, &cam.view, &recorded, 4, 360)
+            .context("cannot encode the PNG")?
+    } else {
+        mtr_sim::replay::svg(env, &cam.view, &recorded, &title, 0.15).into_bytes()
+    };
+    super::write_output(out, &bytes)?;
+    ui.summary(format!(
+        "{title}: {} frames → {}",
+        recorded.len(),
+        out.display()
+    ));
+    Ok(ReplayResult {
+        visibility: res.visibility,
+    })
+}
+
+pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
+    replay(
+        &a.map,
+        &a.camera,
+        a.steps,
+        a.seed,
+        a.targets,
+        a.speed_ratio,
+        a.frames,
+        &a.out,
+        ui,
+    )?;
+    Ok(())
 }

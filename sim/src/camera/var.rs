@@ -30,7 +30,11 @@ use super::{Camera, CameraParams, Observation, best_heading, move_toward};
 use crate::env::{Env, Pose};
 use crate::geom::{self, V2};
 use crate::rng::Rng;
+use rayon::prelude::*;
 use std::collections::{BinaryHeap, VecDeque};
+
+/// Edges (neighbour, distance) and visibility (other disc, rays in sight) of one disc.
+type DiscLinks = (Vec<(u32, f32)>, Vec<(u32, u16)>);
 
 /// Roadmap parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -119,41 +123,59 @@ impl Roadmap {
             }
         }
         let n = discs.len();
-        let mut edges = vec![Vec::new(); n];
-        let mut vis = vec![Vec::new(); n];
         let reach = ((p.max_range + 1.5 * step) / step).ceil() as i64;
-        for i in 0..n {
-            let (ix, iy) = lattice_of[i];
-            for jy in (iy - reach).max(0)..=(iy + reach).min(ny - 1) {
-                for jx in (ix - reach).max(0)..=(ix + reach).min(nx - 1) {
-                    let j = lattice[(jy * nx + jx) as usize];
-                    if j == u32::MAX || (j as usize) <= i {
-                        continue;
-                    }
-                    let j = j as usize;
-                    let (a, b) = (discs[i], discs[j]);
-                    let d = geom::dist(a.c, b.c);
-                    let lattice_nb = (jx - ix).abs() <= 1 && (jy - iy).abs() <= 1;
-                    if (d < a.r + b.r + 1e-4 || lattice_nb) && env.line_of_sight(a.c, b.c) {
-                        edges[i].push((j as u32, d));
-                        edges[j].push((i as u32, d));
-                    }
-                    if d <= p.max_range + a.r + b.r {
-                        // Per-pair stream: the same value whatever the build order.
-                        let mut rng = Rng::derive(seed, ((i as u64) << 32) | j as u64);
-                        let mut hit = 0u16;
-                        for _ in 0..p.rays {
-                            let pa = rng.in_disc(a.c, a.r);
-                            let pb = rng.in_disc(b.c, b.r);
-                            if env.line_of_sight(pa, pb) {
-                                hit += 1;
-                            }
+        // Per disc (in parallel): edges and visibility to every later disc in
+        // range. Each pair has its own random stream, so the values do not
+        // depend on the thread count.
+        let per_disc: Vec<DiscLinks> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let mut e = Vec::new();
+                let mut v = Vec::new();
+                let (ix, iy) = lattice_of[i];
+                for jy in (iy - reach).max(0)..=(iy + reach).min(ny - 1) {
+                    for jx in (ix - reach).max(0)..=(ix + reach).min(nx - 1) {
+                        let j = lattice[(jy * nx + jx) as usize];
+                        if j == u32::MAX || (j as usize) <= i {
+                            continue;
                         }
-                        vis[i].push((j as u32, hit));
-                        vis[j].push((i as u32, hit));
+                        let (a, b) = (discs[i], discs[j as usize]);
+                        let d = geom::dist(a.c, b.c);
+                        let lattice_nb = (jx - ix).abs() <= 1 && (jy - iy).abs() <= 1;
+                        if (d < a.r + b.r + 1e-4 || lattice_nb) && env.line_of_sight(a.c, b.c) {
+                            e.push((j, d));
+                        }
+                        if d <= p.max_range + a.r + b.r {
+                            let mut rng = Rng::derive(seed, ((i as u64) << 32) | j as u64);
+                            let mut hit = 0u16;
+                            for _ in 0..p.rays {
+                                let pa = rng.in_disc(a.c, a.r);
+                                let pb = rng.in_disc(b.c, b.r);
+                                if env.line_of_sight(pa, pb) {
+                                    hit += 1;
+                                }
+                            }
+                            v.push((j, hit));
+                        }
                     }
                 }
+                (e, v)
+            })
+            .collect();
+        let mut edges = vec![Vec::new(); n];
+        let mut vis = vec![Vec::new(); n];
+        for (i, (e, v)) in per_disc.into_iter().enumerate() {
+            for (j, d) in e {
+                edges[i].push((j, d));
+                edges[j as usize].push((i as u32, d));
             }
+            for (j, h) in v {
+                vis[i].push((j, h));
+                vis[j as usize].push((i as u32, h));
+            }
+        }
+        for e in &mut edges {
+            e.sort_by_key(|a| a.0);
         }
         for v in &mut vis {
             v.sort_unstable();
