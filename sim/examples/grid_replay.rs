@@ -17,11 +17,11 @@ fn main() {
     let mut rows = vec!["#".repeat(64)];
     for r in 0..46 {
         let mut row: Vec<u8> = format!("#{}#", ".".repeat(62)).into_bytes();
-        for c in 1..63 {
+        for (c, cell) in row.iter_mut().enumerate().take(63).skip(1) {
             if (r % 12 == 6 && c % 16 > 4 && c % 16 < 12)
                 || (c % 20 == 10 && r % 15 > 3 && r % 15 < 9)
             {
-                row[c] = b'#';
+                *cell = b'#';
             }
         }
         rows.push(String::from_utf8(row).unwrap());
