@@ -16,4 +16,5 @@ pub mod mtrfile;
 pub mod prune;
 pub mod raster;
 pub mod read;
+pub mod render;
 pub mod visibility;

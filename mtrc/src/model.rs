@@ -87,7 +87,7 @@ pub struct CompileParams {
 impl Default for CompileParams {
     fn default() -> Self {
         CompileParams {
-            lambda: 2.0,
+            lambda: 1.0,
             threads: None,
         }
     }
