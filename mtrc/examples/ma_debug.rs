@@ -53,6 +53,15 @@ fn scale_grid(g: &Grid, s: u32) -> Grid {
     out
 }
 
+/// CPU time of the calling thread (Linux `/proc/thread-self/schedstat`,
+/// nanoseconds on CPU), so that timings on a loaded machine are meaningful.
+fn thread_cpu() -> Option<Duration> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    Some(Duration::from_nanos(
+        s.split_whitespace().next()?.parse().ok()?,
+    ))
+}
+
 fn median(mut v: Vec<Duration>) -> Duration {
     v.sort();
     v[v.len() / 2]
@@ -128,23 +137,28 @@ fn main() -> Result<(), String> {
             "usage: ma_debug [--lambda L] [--runs N] [--scale S] [--png OUT.png] MAP...".into(),
         );
     }
-    println!("map\tcells\tfree\tnodes\tedges\tignored\tedt_ms\tma_ms");
+    println!("map\tcells\tfree\tnodes\tedges\tignored\tedt_ms\tma_ms\tma_cpu_ms");
     for path in &maps {
         let mut g = read_movingai(path)?;
         if scale > 1 {
             g = scale_grid(&g, scale);
         }
         let params = MaParams::from_lambda(lambda * scale as f64);
-        let (mut t_edt, mut t_ma) = (Vec::new(), Vec::new());
+        let (mut t_edt, mut t_ma, mut c_ma) = (Vec::new(), Vec::new(), Vec::new());
         let mut last = None;
         for _ in 0..runs.max(1) {
             let t0 = Instant::now();
             let df = distance_transform(&g);
             let t1 = Instant::now();
+            let c1 = thread_cpu();
             let ma = medial_axis(&g, &df, &params);
+            let c2 = thread_cpu();
             let t2 = Instant::now();
             t_edt.push(t1 - t0);
             t_ma.push(t2 - t1);
+            if let (Some(a), Some(b)) = (c1, c2) {
+                c_ma.push(b - a);
+            }
             last = Some(ma);
         }
         let ma = last.ok_or("no run")?;
@@ -153,7 +167,7 @@ fn main() -> Result<(), String> {
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
         println!(
-            "{}\t{}\t{}\t{}\t{}\t{}\t{:.2}\t{:.2}",
+            "{}\t{}\t{}\t{}\t{}\t{}\t{:.2}\t{:.2}\t{}",
             name,
             g.len(),
             g.free_count(),
@@ -161,7 +175,12 @@ fn main() -> Result<(), String> {
             ma.graph.edges.len(),
             ma.ignored_obstacles,
             median(t_edt).as_secs_f64() * 1e3,
-            median(t_ma).as_secs_f64() * 1e3
+            median(t_ma).as_secs_f64() * 1e3,
+            if c_ma.is_empty() {
+                "-".to_string()
+            } else {
+                format!("{:.2}", median(c_ma).as_secs_f64() * 1e3)
+            }
         );
         if let Some(out) = &png_out {
             let out = if maps.len() > 1 {

@@ -362,7 +362,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
             df
         };
         let free = |i: usize| !grid.blocked[i];
-        let ridge = lambda_ridge(dims, work_df, lambda_c, &free);
+        let ridge = lambda_ridge(dims, work_df, lambda_c, &grid.blocked);
         // Thinning keys: ignored obstacle cells first, then by clearance.
         let key: Vec<u64> = (0..n)
             .map(|i| {
@@ -518,17 +518,12 @@ fn obstacle_components(grid: &Grid, d: Dims) -> (Vec<u32>, Vec<ObstacleBox>) {
 }
 
 /// Step 2: λ-medial ridge cells (see the module docs).
-fn lambda_ridge(
-    d: Dims,
-    df: &DistanceField,
-    lambda_c: f64,
-    free: &dyn Fn(usize) -> bool,
-) -> Vec<bool> {
+fn lambda_ridge(d: Dims, df: &DistanceField, lambda_c: f64, blocked: &[bool]) -> Vec<bool> {
     let n = d.w * d.h;
     let mut ridge = vec![false; n];
     let min_sep2 = 4.0 * lambda_c * lambda_c;
     for i in 0..n {
-        if !free(i) {
+        if blocked[i] {
             continue;
         }
         let (pc, pr) = ((i % d.w) as i64, (i / d.w) as i64);
@@ -536,7 +531,7 @@ fn lambda_ridge(
         for k in [0usize, 6] {
             // E and S: every 4-adjacent pair once.
             let Some(j) = d.nb(i, k) else { continue };
-            if !free(j) {
+            if blocked[j] {
                 continue;
             }
             let fq = df.feature[j];
@@ -579,10 +574,39 @@ fn thin(
     // Bucket queue over the distinct keys of the foreground (exact integer
     // keys, so the order is fixed): a cell re-queued with a key below the
     // current level goes into the current bucket. Within a bucket, FIFO.
-    let mut levels: Vec<u64> = (0..n).filter(|&i| fg[i]).map(|i| key[i]).collect();
-    levels.sort_unstable();
-    levels.dedup();
-    let level_of = |i: usize| levels.partition_point(|&k| k < key[i]);
+    // Rank of each key among the distinct keys: a dense table when the keys
+    // are small (always for squared distances: max ≤ (w² + h²)/4 + 1), else
+    // binary search in the sorted distinct keys.
+    let max_key = (0..n).filter(|&i| fg[i]).map(|i| key[i]).max().unwrap_or(0);
+    let dense = max_key as usize <= 4 * n + 1024;
+    let (rank, levels): (Vec<u32>, Vec<u64>) = if dense {
+        let mut rank = vec![u32::MAX; max_key as usize + 1];
+        for i in 0..n {
+            if fg[i] {
+                rank[key[i] as usize] = 0;
+            }
+        }
+        let mut levels = Vec::new();
+        for (k, r) in rank.iter_mut().enumerate() {
+            if *r == 0 {
+                *r = levels.len() as u32;
+                levels.push(k as u64);
+            }
+        }
+        (rank, levels)
+    } else {
+        let mut levels: Vec<u64> = (0..n).filter(|&i| fg[i]).map(|i| key[i]).collect();
+        levels.sort_unstable();
+        levels.dedup();
+        (Vec::new(), levels)
+    };
+    let level_of = |i: usize| {
+        if dense {
+            rank[key[i] as usize] as usize
+        } else {
+            levels.partition_point(|&k| k < key[i])
+        }
+    };
     let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); levels.len()];
     let mut inq = vec![false; n];
     for i in 0..n {
