@@ -17,6 +17,42 @@ fn external_dir() -> Option<PathBuf> {
     candidates.into_iter().flatten().find(|p| p.is_dir())
 }
 
+/// Draws the map layer small: the cell image shows both free and blocked
+/// cells in the legend's colours, and the PNG encodes.
+fn render_smoke(m: &mtrc::map::Map) {
+    use mtrc::render::canvas::Shape;
+    use mtrc::render::{RenderOptions, Scene, render};
+    let scene = Scene {
+        name: &m.name,
+        grid: &m.grid,
+        polygons: m.polygons.as_ref(),
+        graph: None,
+        mtrs: &[],
+    };
+    let c = render(
+        &scene,
+        &RenderOptions {
+            max_px: 200,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let cells = c
+        .shapes
+        .iter()
+        .find_map(|s| match s {
+            Shape::Image { pixels, .. } => Some(pixels),
+            _ => None,
+        })
+        .expect("a cell image");
+    let white = cells
+        .iter()
+        .filter(|p| (p.0, p.1, p.2) == (255, 255, 255))
+        .count();
+    assert_eq!(white, m.grid.free_count(), "{}", m.name);
+    assert!(c.to_png().starts_with(b"\x89PNG"), "{}", m.name);
+}
+
 #[test]
 fn every_external_map_reads() {
     let Some(dir) = external_dir() else {
