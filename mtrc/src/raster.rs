@@ -22,6 +22,9 @@
 //! gaps by up to one cell on each side; a gap of width ≥ 2·cs always leaves
 //! at least one free cell row.
 //!
+//! **Orientation** ([`orient_rings`]): after reading, outer rings are
+//! counter-clockwise and holes clockwise (y up).
+//!
 //! **Validation** ([`clean_ring`]): coordinates must be finite; repeated
 //! consecutive vertices and a closing vertex equal to the first are dropped;
 //! zero-width spikes (the ring doubling back on itself) are removed;
@@ -81,6 +84,25 @@ pub fn clean_ring_with(raw: &[Point], allow_crossings: bool) -> Result<Ring, Str
         return Err("ring has zero area; expected a polygon with an inside".into());
     }
     Ok(ring)
+}
+
+/// Puts every ring in a standard orientation: outer rings (boundary and
+/// obstacles) counter-clockwise and holes clockwise, with the *y-up*
+/// convention of [`signed_area`] (positive = counter-clockwise). In a
+/// picture, where y points down, outer rings therefore run clockwise.
+/// Rasterization does not depend on it; consumers of the exact polygons may.
+pub fn orient_rings(pm: &mut PolygonMap) {
+    let fix = |r: &mut Ring, ccw: bool| {
+        if (signed_area(r) > 0.0) != ccw {
+            r.reverse();
+        }
+    };
+    for p in pm.boundary.iter_mut().chain(pm.obstacles.iter_mut()) {
+        fix(&mut p.outer, true);
+        for h in &mut p.holes {
+            fix(h, false);
+        }
+    }
 }
 
 /// Removes zero-width spikes: a vertex `b` whose neighbours `a`, `c` are
@@ -564,6 +586,37 @@ mod tests {
             })
             .collect();
         assert_eq!(rows, ["......", "..@@..", "......", "....@."]);
+    }
+
+    #[test]
+    fn orientation_is_normalized() {
+        let cw = vec![[0.0, 0.0], [0.0, 4.0], [4.0, 4.0], [4.0, 0.0]];
+        let ccw_hole = vec![[1.0, 1.0], [2.0, 1.0], [2.0, 2.0]];
+        let mut pm = PolygonMap {
+            boundary: None,
+            obstacles: vec![Polygon {
+                outer: cw.clone(),
+                holes: vec![ccw_hole],
+            }],
+        };
+        orient_rings(&mut pm);
+        assert!(signed_area(&pm.obstacles[0].outer) > 0.0);
+        assert!(signed_area(&pm.obstacles[0].holes[0]) < 0.0);
+        let before = rasterize(
+            "t",
+            &PolygonMap {
+                boundary: None,
+                obstacles: vec![Polygon {
+                    outer: cw,
+                    holes: vec![],
+                }],
+            },
+            1.0,
+        )
+        .unwrap();
+        let mut flipped = pm.clone();
+        flipped.obstacles[0].holes.clear();
+        assert_eq!(rasterize("t", &flipped, 1.0).unwrap(), before);
     }
 
     #[test]

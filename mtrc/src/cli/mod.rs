@@ -122,7 +122,8 @@ pub struct MapArgs {
     /// Bitmaps: which side of the threshold is obstacle.
     #[arg(long, value_enum, default_value_t = ObstacleSide::Dark)]
     pub obstacle: ObstacleSide,
-    /// Force the input format instead of guessing it from the extension.
+    /// Force the input format instead of guessing it from the extension: one
+    /// of movingai, png, pnm, geojson, earcut, poly, acd2d, obj.
     #[arg(long, value_name = "FORMAT", value_parser = parse_format)]
     pub format: Option<mtrc::read::Format>,
 }

@@ -14,7 +14,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 #[derive(clap::Args, Debug)]
-#[command(after_help = "\\
+#[command(after_help = "\
 Examples:
   mtrc render maps/islands.geojson -o islands.png
   mtrc render maps/external/arena.map --layer grid -o arena.svg

@@ -281,9 +281,10 @@ pub fn read_map_bytes(
 
 fn with_raster(
     name: &str,
-    pm: crate::map::PolygonMap,
+    mut pm: crate::map::PolygonMap,
     cs: f64,
 ) -> Result<(crate::map::Grid, Option<crate::map::PolygonMap>), ReadError> {
+    crate::raster::orient_rings(&mut pm);
     let grid = crate::raster::rasterize(name, &pm, cs)?;
     Ok((grid, Some(pm)))
 }
