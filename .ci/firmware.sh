@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Firmware check: build firmware/ for thumbv7em-none-eabihf and run it under
+# QEMU (mps2-an386, Cortex-M4F). The firmware loads firmware/data/map.mtr
+# with mtr-runtime and compares lookups with firmware/src/expected.rs
+# (host values; regenerate both with
+#   UPDATE_GOLDEN=1 cargo test -p mtr-tests --test firmware_expected).
+# Exit status: the firmware's (0 = all checks passed).
+# Time: ~50 s first build, ~1 s run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+rustup target add thumbv7em-none-eabihf >/dev/null
+if ! command -v qemu-system-arm >/dev/null; then
+  if [ "$(id -u)" = 0 ]; then apt-get update -qq; apt-get install -y --no-install-recommends qemu-system-arm;
+  else sudo apt-get update -qq; sudo apt-get install -y --no-install-recommends qemu-system-arm; fi
+fi
+
+# The embedded map and its expected values must match the host's runtime.
+cargo test -q -p mtr-tests --test firmware_expected
+
+(cd firmware && cargo build --release)
+elf=firmware/target/thumbv7em-none-eabihf/release/mtr-firmware-check
+
+if command -v llvm-size >/dev/null; then llvm-size "$elf"; elif command -v size >/dev/null; then size "$elf" || true; fi
+
+timeout 60 qemu-system-arm -cpu cortex-m4 -machine mps2-an386 -nographic \
+  -semihosting-config enable=on,target=native -kernel "$elf"
