@@ -13,6 +13,7 @@ pub mod map;
 pub mod medial_axis;
 pub mod model;
 pub mod mtrfile;
+pub mod pipeline;
 pub mod prune;
 pub mod raster;
 pub mod read;

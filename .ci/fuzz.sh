@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Fuzz the .mtr loader (fuzz/fuzz_targets/from_bytes.rs) for a fixed time
+# (FUZZ_SECONDS, default 60) with libFuzzer via cargo-fuzz on nightly.
+# Seeds: fuzz/seeds/from_bytes (committed: valid .mtr files) copied into a
+# scratch corpus. A crash fails the script; turn the artifact into a
+# regression test in tests/tests/format_fuzz_regressions.rs.
+# Time: first build ~2 min (libFuzzer C++), then FUZZ_SECONDS.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+secs="${FUZZ_SECONDS:-60}"
+
+rustup toolchain list | grep -q '^nightly' || rustup toolchain install nightly --profile minimal
+command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
+
+# Fresh seeds from the golden files, if any.
+mkdir -p fuzz/corpus/from_bytes
+cp fuzz/seeds/from_bytes/* fuzz/corpus/from_bytes/
+for f in tests/golden/*.mtr; do [ -f "$f" ] && [ "$(stat -c %s "$f")" -lt 200000 ] && cp "$f" fuzz/corpus/from_bytes/; done
+
+cd fuzz
+cargo +nightly fuzz run from_bytes corpus/from_bytes -- \
+  -max_total_time="$secs" -max_len=262144 -timeout=10 -print_final_stats=1
