@@ -198,6 +198,26 @@ impl<'a> MtrFile<'a> {
         if !origin[1].is_finite() {
             return err(Check::Float, "header.origin_y", 64);
         }
+        // Geometry resolution: cells must be well above f32 resolution at
+        // the grid's coordinates, so that cell centres and point → cell
+        // conversions are exact (found by fuzzing: a denormal cell size
+        // with a huge origin made `cell_at(cell_center(c))` miss `c`).
+        {
+            let cs = f64::from(cell_size);
+            let ex = f64::from(origin[0]) + f64::from(width) * cs;
+            let ey = f64::from(origin[1]) + f64::from(height) * cs;
+            let reach = f64::from(origin[0].abs())
+                .max(f64::from(origin[1].abs()))
+                .max(ex.abs())
+                .max(ey.abs());
+            if !(cs >= MIN_CELL_SIZE && reach <= MAX_COORD && cs * GEOMETRY_RESOLUTION >= reach) {
+                return err(
+                    Check::HeaderValue,
+                    "header.cell_size (resolution vs grid extent)",
+                    56,
+                );
+            }
+        }
         let block_shift = h.block_shift.get();
         if block_shift > 8 {
             return err(Check::HeaderValue, "header.block_shift", 84);
@@ -811,6 +831,14 @@ impl<'a> MtrFile<'a> {
         }
     }
 }
+
+/// Smallest accepted cell size, 2⁻⁶⁴. [Unit: world units]
+pub const MIN_CELL_SIZE: f64 = 1.0 / 18_446_744_073_709_551_616.0;
+/// Largest accepted grid coordinate magnitude, 2⁶⁴. [Unit: world units]
+pub const MAX_COORD: f64 = 18_446_744_073_709_551_616.0;
+/// The grid's extent (max |coordinate| of its corners) may be at most this
+/// many cell sizes: 2¹⁶.
+pub const GEOMETRY_RESOLUTION: f64 = 65536.0;
 
 /// Tolerance of the cumulative-length check, relative to
 /// `1 + |π| + max(|x|, |y|)` of the vertex: `2^-14`.

@@ -4,7 +4,7 @@
 //! `.ci/firmware.sh`) recomputes the same lookups on a Cortex-M4F and
 //! compares bit for bit.
 use mtr_runtime::MtrMap;
-use std::fmt::Write as _;
+use core::fmt::Write as _;
 use std::path::PathBuf;
 
 fn root() -> PathBuf {

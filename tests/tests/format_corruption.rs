@@ -82,7 +82,7 @@ fn structural_checks_without_checksum_never_panic() {
                     let crc = mtr_format::crc32::crc32(&fixed[20..]);
                     fixed[16..20].copy_from_slice(&crc.to_le_bytes());
                     if let Ok(m) = MtrMap::from_bytes(&fixed) {
-                        std::hint::black_box(exercise(&m));
+                        core::hint::black_box(exercise(&m));
                     }
                     accepted += 1;
                 }
