@@ -93,6 +93,7 @@ fn every_external_map_reads() {
                     "{}: no blocked cell",
                     f.display()
                 );
+                render_smoke(&m);
                 read += 1;
             }
         }
