@@ -143,7 +143,7 @@ impl Canvas {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#,
             w = self.width,
             h = self.height
         );
@@ -269,18 +269,35 @@ impl Canvas {
                     rows,
                     pixels,
                 } => {
-                    let png = encode_png(
-                        *cols,
-                        *rows,
-                        &pixels
-                            .iter()
-                            .flat_map(|c| [c.0, c.1, c.2, c.3])
-                            .collect::<Vec<u8>>(),
-                    );
+                    // Upsample by the whole number of picture pixels per
+                    // image pixel, so renderers that smooth scaled images
+                    // (and ignore `image-rendering`) still draw crisp cells.
+                    let k = if *cols == 0 {
+                        1
+                    } else {
+                        ((w / *cols as f64).floor() as u32).clamp(1, 32)
+                    };
+                    let k = if (*cols as u64 * k as u64).max(*rows as u64 * k as u64) > 4096 {
+                        1
+                    } else {
+                        k
+                    };
+                    let (uc, ur) = (cols * k, rows * k);
+                    let mut rgba = Vec::with_capacity(uc as usize * ur as usize * 4);
+                    for y in 0..ur {
+                        for x in 0..uc {
+                            let c = pixels
+                                .get(((y / k) * cols + x / k) as usize)
+                                .copied()
+                                .unwrap_or(Rgba(0, 0, 0, 0));
+                            rgba.extend_from_slice(&[c.0, c.1, c.2, c.3]);
+                        }
+                    }
+                    let png = encode_png(uc, ur, &rgba);
                     let _ = writeln!(
                         s,
-                        r#"<image x="{x:.2}" y="{y:.2}" width="{w:.2}" height="{h:.2}" preserveAspectRatio="none" style="image-rendering:pixelated;image-rendering:crisp-edges" href="data:image/png;base64,{}"/>"#,
-                        base64(&png)
+                        r#"<image x="{x:.2}" y="{y:.2}" width="{w:.2}" height="{h:.2}" preserveAspectRatio="none" style="image-rendering:pixelated;image-rendering:crisp-edges" xlink:href="data:image/png;base64,{b}"/>"#,
+                        b = base64(&png)
                     );
                 }
             }
