@@ -33,7 +33,7 @@ pub struct Args {
     /// The MTR to draw with `--layer mtr` [default: 0].
     #[arg(long, value_name = "ID")]
     pub mtr: Option<u32>,
-    /// Longer side of the map area in pixels (cells are at most 32 px).
+    /// Longer side of the map area in pixels, 16-4096 (cells are at most 32 px).
     #[arg(long, default_value_t = 900, value_name = "PX")]
     pub size: u32,
     /// Medial-axis parameter λ when a map file is compiled in memory
@@ -94,9 +94,9 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
             )));
         }
     };
-    if args.size < 16 || args.size > 16384 {
+    if args.size < 16 || args.size > 4096 {
         return Err(bad_input(anyhow::anyhow!(
-            "--size: expected 16..16384 pixels, found {}",
+            "--size: expected 16..4096 pixels, found {}",
             args.size
         )));
     }
