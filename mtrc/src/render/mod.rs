@@ -670,8 +670,8 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
                 fill: count_color(n, max_count),
             });
             let s = format!("{n}");
-            cv.text(x + 24.0, extra_y + 2.0, 1, INK, s.clone());
-            x += 32.0 + text_width(&s, 1);
+            cv.text(x + 24.0, extra_y, 2, INK, s.clone());
+            x += 32.0 + text_width(&s, 2);
         }
     }
     Ok(cv)
