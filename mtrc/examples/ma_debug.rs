@@ -1,6 +1,5 @@
 //! Debug picture and timing of the distance transform and approximate medial
-//! axis of Moving AI `.map` files (a tiny reader of its own, so that it does
-//! not depend on the other readers).
+//! axis of any map file `mtrc::read` reads.
 //!
 //! ```text
 //! cargo run --release -p mtrc --example ma_debug -- [--lambda L] [--runs N] [--scale S] [--png OUT.png] MAP...
@@ -10,40 +9,33 @@
 //! (one map) it writes a picture: obstacles dark grey, free space white,
 //! λ-ridge light blue, skeleton red, junction nodes green, end nodes blue,
 //! loop nodes magenta. `--scale S` first scales the map up S× (each cell
-//! becomes S×S cells, λ scaled too) to measure how time grows.
+//! becomes S×S cells of 1/S the size; λ stays in world units) to measure how
+//! time grows.
 
 use mtrc::distance::distance_transform;
 use mtrc::map::Grid;
 use mtrc::medial_axis::{MaParams, medial_axis};
 use mtrc::model::NodeKind;
+use mtrc::read::{ReadOptions, read_map};
 use std::time::{Duration, Instant};
 
-fn read_movingai(path: &str) -> Result<Grid, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    let mut lines = text.lines();
-    let (mut w, mut h) = (0u32, 0u32);
-    for line in lines.by_ref() {
-        let mut it = line.split_whitespace();
-        match (it.next(), it.next()) {
-            (Some("height"), Some(v)) => {
-                h = v.parse().map_err(|_| format!("{path}: bad height"))?
-            }
-            (Some("width"), Some(v)) => w = v.parse().map_err(|_| format!("{path}: bad width"))?,
-            (Some("map"), None) => break,
-            _ => {}
-        }
+fn read(path: &str) -> Result<Grid, String> {
+    let p = std::path::Path::new(path);
+    let mut r = read_map(p, &ReadOptions::default());
+    if let Err(mtrc::error::ReadError::TooLarge { .. }) = r {
+        r = read_map(
+            p,
+            &ReadOptions {
+                cell_size: Some(100.0),
+                ..Default::default()
+            },
+        );
     }
-    let mut g = Grid::new_free(w, h, 1.0, [0.0, 0.0]);
-    for (r, line) in lines.take(h as usize).enumerate() {
-        for (c, ch) in line.bytes().take(w as usize).enumerate() {
-            g.blocked[r * w as usize + c] = !matches!(ch, b'.' | b'G' | b'S');
-        }
-    }
-    Ok(g)
+    r.map(|m| m.grid).map_err(|e| e.to_string())
 }
 
 fn scale_grid(g: &Grid, s: u32) -> Grid {
-    let mut out = Grid::new_free(g.width * s, g.height * s, 1.0, [0.0, 0.0]);
+    let mut out = Grid::new_free(g.width * s, g.height * s, g.cell_size / s as f64, g.origin);
     for r in 0..out.height {
         for c in 0..out.width {
             let i = out.index(c, r);
@@ -139,11 +131,11 @@ fn main() -> Result<(), String> {
     }
     println!("map\tcells\tfree\tnodes\tedges\tignored\tedt_ms\tma_ms\tma_cpu_ms");
     for path in &maps {
-        let mut g = read_movingai(path)?;
+        let mut g = read(path)?;
         if scale > 1 {
             g = scale_grid(&g, scale);
         }
-        let params = MaParams::from_lambda(lambda * scale as f64);
+        let params = MaParams::from_lambda(lambda);
         let (mut t_edt, mut t_ma, mut c_ma) = (Vec::new(), Vec::new(), Vec::new());
         let mut last = None;
         for _ in 0..runs.max(1) {

@@ -42,9 +42,11 @@
 //!    dead end) or `L < spur_taper·(r_j − r_e)` (its clearance falls at
 //!    least as fast as into a right-angled corner: wall steps and convex
 //!    corners, all seen from the junction). Rounds repeat until nothing is
-//!    dropped; the shortest spurs go first and a junction never drops below
-//!    two edges in one round, so no skeleton vanishes. Dead-end corridors
-//!    (constant clearance, `L` large) are kept.
+//!    dropped. All such spurs of a junction go at once (so a corridor's
+//!    dead-end fork shrinks to a centred end instead of bending into one
+//!    corner), except that when every edge of a junction is such a spur the
+//!    longest stays, so no skeleton vanishes. Dead-end corridors (constant
+//!    clearance, `L` large) are kept.
 //! 5. **Graph.** Skeleton cells with ≥ 3 skeleton 4-neighbours are junction
 //!    cells; 4-adjacent junction cells form one junction node (placed at its
 //!    cell of largest clearance), and a 2-neighbour cell between two
@@ -434,13 +436,19 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
             break;
         }
         cand.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)).then(x.2.cmp(&y.2)));
-        let mut removed_at = vec![0u32; ex.graph.nodes.len()];
+        // All spurs of a junction go, unless every edge there is a spur: then
+        // the longest one stays (so no skeleton vanishes).
+        let mut spurs_at = vec![0u32; ex.graph.nodes.len()];
+        for &(j, _, _) in &cand {
+            spurs_at[j as usize] += 1;
+        }
+        let mut seen_at = vec![0u32; ex.graph.nodes.len()];
         for &(j, _, ei) in &cand {
-            // Keep at least two edges at every junction.
-            if removed_at[j as usize] + 2 >= gdeg[j as usize] {
+            let j_us = j as usize;
+            seen_at[j_us] += 1;
+            if spurs_at[j_us] >= gdeg[j_us] && seen_at[j_us] == spurs_at[j_us] {
                 continue;
             }
-            removed_at[j as usize] += 1;
             for &c in &ex.edge_cells[ei] {
                 if ex.node_of[c as usize] != j {
                     skel[c as usize] = false;
