@@ -4,6 +4,7 @@
 //! (distance transform → approximate medial axis → per-edge MTRs → pruning)
 //! into a [`model::Compiled`] → [`mtrfile`] writes `.mtr` bytes. [`render`]
 //! draws any stage.
+pub mod bench;
 pub mod compile;
 pub mod distance;
 pub mod error;

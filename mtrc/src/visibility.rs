@@ -408,6 +408,11 @@ impl PolygonLos {
         if len2 == 0.0 {
             return !self.in_obstacle_interior(a);
         }
+        // No crossing and no touching point: the segment lies in one face, the
+        // free one its ends are in (callers' ends are free points).
+        if touches.is_empty() {
+            return true;
+        }
         // Pieces between touching points: each lies wholly inside or outside.
         touches.push(0.0);
         touches.push(1.0);
@@ -420,9 +425,6 @@ impl PolygonLos {
             let m = 0.5 * (w[0] + w[1]);
             if self.in_obstacle_interior([a[0] + m * d[0], a[1] + m * d[1]]) {
                 return false;
-            }
-            if touches.len() == 2 {
-                break;
             }
         }
         true

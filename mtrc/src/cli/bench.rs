@@ -1,9 +1,156 @@
-//! `mtrc bench` (being built).
-use super::Ui;
+//! `mtrc bench [MAPS...] [--threads N] [--repeat K] [--speedup] [--scale]`:
+//! time the compiler per phase (medians) and print Markdown tables.
+//!
+//! Without MAPS: every map file in `maps/` and `maps/external/`.
+//! `--speedup` also times 1 thread and prints t(1)/t(N). `--scale` resamples
+//! the first map to 128², 256², 512² and 1024² cells (nearest neighbour) and
+//! fits the exponent of time against free cells.
+use super::{Ui, bad_input};
+use anyhow::Context;
+use mtrc::bench::{BenchResult, bench_map, fit_exponent, scale_grid};
+use mtrc::map::Map;
+use mtrc::model::CompileParams;
+use mtrc::read::{ReadOptions, read_map};
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Map files (default: everything in maps/ and maps/external/).
+    pub maps: Vec<PathBuf>,
+    /// Worker threads for the timed compiles.
+    #[arg(long, default_value_t = 2)]
+    pub threads: usize,
+    /// Compiles per map; medians are reported.
+    #[arg(long, default_value_t = 3)]
+    pub repeat: usize,
+    /// Also time 1 thread and report the speed-up.
+    #[arg(long)]
+    pub speedup: bool,
+    /// Scale the first map to 128², 256², 512², 1024² and fit the exponent.
+    #[arg(long)]
+    pub scale: bool,
+    /// Medial-axis λ. [world units]
+    #[arg(long, default_value_t = 2.0)]
+    pub lambda: f64,
+    /// Cell size for polygon maps. [world units]
+    #[arg(long)]
+    pub cell_size: Option<f64>,
+}
 
-pub fn run(_args: Args, _ui: Ui) -> anyhow::Result<()> {
-    anyhow::bail!("`mtrc bench` is not built yet")
+fn default_maps() -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for dir in ["maps", "maps/external"] {
+        if let Ok(rd) = std::fs::read_dir(dir) {
+            let mut v: Vec<PathBuf> = rd
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| {
+                    p.is_file()
+                        && p.extension().and_then(|e| e.to_str()).is_some_and(|e| {
+                            [
+                                "map", "png", "pgm", "ppm", "pbm", "geojson", "poly", "json", "obj",
+                            ]
+                            .contains(&e)
+                        })
+                })
+                .collect();
+            v.sort();
+            out.extend(v);
+        }
+    }
+    out
+}
+
+fn row(r: &BenchResult, extra: &str) -> String {
+    let phases: Vec<String> = r
+        .phases
+        .iter()
+        .map(|(n, t)| format!("{n} {t:.3}"))
+        .collect();
+    format!(
+        "| {} | {}×{} | {} | {} | {:.3} | {:.2}% | {} | {}{} |",
+        r.name,
+        r.width,
+        r.height,
+        r.free_cells,
+        r.threads.map_or("default".to_string(), |t| t.to_string()),
+        r.total,
+        100.0 * r.stats.coverage(),
+        r.stats.entries,
+        phases.join(", "),
+        extra
+    )
+}
+
+pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
+    if args.threads == 0 {
+        return Err(bad_input(anyhow::anyhow!("--threads must be at least 1")));
+    }
+    let paths = if args.maps.is_empty() {
+        default_maps()
+    } else {
+        args.maps.clone()
+    };
+    if paths.is_empty() {
+        return Err(bad_input(anyhow::anyhow!(
+            "no maps given and none found in maps/ or maps/external/"
+        )));
+    }
+    let opts = ReadOptions {
+        cell_size: args.cell_size,
+        ..ReadOptions::default()
+    };
+    let load = |p: &Path| -> anyhow::Result<Map> { read_map(p, &opts).map_err(bad_input) };
+    let params = |t: usize| CompileParams {
+        lambda: args.lambda,
+        threads: Some(t),
+    };
+    println!(
+        "median of {} compile(s) per map; seconds; {} thread(s){}",
+        args.repeat,
+        args.threads,
+        if args.speedup {
+            "; speed-up = t(1 thread) / t(N threads)"
+        } else {
+            ""
+        }
+    );
+    println!();
+    println!("| map | grid | free cells | threads | total s | coverage | entries | phases (s) |");
+    println!("|---|---|---|---|---|---|---|---|");
+    if !args.scale {
+        for p in &paths {
+            let map = load(p)?;
+            ui.note(format!("timing {}", p.display()));
+            let r = bench_map(&map, &params(args.threads), args.repeat)
+                .with_context(|| format!("{}: cannot compile", p.display()))?;
+            let mut extra = String::new();
+            if args.speedup && args.threads != 1 {
+                let r1 = bench_map(&map, &params(1), args.repeat)?;
+                extra = format!(
+                    " ; 1 thread {:.3} s, speed-up {:.2}×",
+                    r1.total,
+                    r1.total / r.total.max(1e-12)
+                );
+            }
+            println!("{}", row(&r, &extra));
+        }
+        return Ok(());
+    }
+    let base = load(&paths[0])?;
+    let mut pts = Vec::new();
+    for side in [128u32, 256, 512, 1024] {
+        let mut m = base.clone();
+        m.grid = scale_grid(&base.grid, side, side);
+        m.polygons = None;
+        m.name = format!("{}@{side}", base.name);
+        let r = bench_map(&m, &params(args.threads), args.repeat)?;
+        println!("{}", row(&r, ""));
+        pts.push((r.free_cells as f64, r.total));
+    }
+    println!();
+    match fit_exponent(&pts) {
+        Some(k) => println!("fitted exponent of total time vs free cells: {k:.2}"),
+        None => println!("fitted exponent: not enough data"),
+    }
+    Ok(())
 }
