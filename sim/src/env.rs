@@ -162,8 +162,10 @@ impl Env for GridEnv {
     }
     /// Brute force over the segment's bounding box: blocked iff the segment
     /// meets the open interior of a blocked cell (or leaves the grid), or
-    /// passes exactly through a vertex whose two cells on either side of the
-    /// segment (a diagonal pair) are both blocked.
+    /// its closed extent passes exactly through a vertex whose two cells on
+    /// either side of the segment (a diagonal pair) are both blocked — the
+    /// team's rule as `mtr_runtime`'s loader documents it, implemented
+    /// independently (a workspace test compares the two).
     fn line_of_sight(&self, a: V2, b: V2) -> bool {
         let s = self.cell_size as f64;
         let g = |p: V2| {
@@ -234,8 +236,12 @@ impl Env for GridEnv {
                 }
             }
         }
-        // Diagonal pinches: vertices the segment passes through exactly.
-        if d[0] != 0.0 && d[1] != 0.0 {
+        // Diagonal pinches: vertices the closed segment passes through
+        // exactly. Cells round vertex (c, r): (c-1, r-1) (c, r-1) (c-1, r)
+        // (c, r). A diagonal segment leaves the two cells it does not enter
+        // on either side; an axis-parallel one running along a grid line has
+        // both diagonal pairs straddling it, so either pair blocks it.
+        if d[0] != 0.0 || d[1] != 0.0 {
             for r in (r0 + 1)..=r1 {
                 for c in (c0 + 1)..=c1 {
                     let v = [c as f64, r as f64];
@@ -245,15 +251,17 @@ impl Env for GridEnv {
                     }
                     let t =
                         ((v[0] - a[0]) * d[0] + (v[1] - a[1]) * d[1]) / (d[0] * d[0] + d[1] * d[1]);
-                    if t <= 0.0 || t >= 1.0 {
+                    if !(-1e-12..=1.0 + 1e-12).contains(&t) {
                         continue;
                     }
-                    // Cells round vertex (c, r): (c-1, r-1) (c, r-1) (c-1, r) (c, r).
-                    let same_sign = (d[0] > 0.0) == (d[1] > 0.0);
-                    let pinch = if same_sign {
-                        self.blocked_rc(c, r - 1) && self.blocked_rc(c - 1, r)
+                    let anti = self.blocked_rc(c, r - 1) && self.blocked_rc(c - 1, r);
+                    let main = self.blocked_rc(c - 1, r - 1) && self.blocked_rc(c, r);
+                    let pinch = if d[0] == 0.0 || d[1] == 0.0 {
+                        anti || main
+                    } else if (d[0] > 0.0) == (d[1] > 0.0) {
+                        anti
                     } else {
-                        self.blocked_rc(c - 1, r - 1) && self.blocked_rc(c, r)
+                        main
                     };
                     if pinch {
                         return false;
