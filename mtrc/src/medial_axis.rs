@@ -42,9 +42,11 @@
 //!    dead end) or `L < spur_taper·(r_j − r_e)` (its clearance falls at
 //!    least as fast as into a right-angled corner: wall steps and convex
 //!    corners, all seen from the junction). Rounds repeat until nothing is
-//!    dropped; the shortest spurs go first and a junction never drops below
-//!    two edges in one round, so no skeleton vanishes. Dead-end corridors
-//!    (constant clearance, `L` large) are kept.
+//!    dropped. All such spurs of a junction go at once (so a corridor's
+//!    dead-end fork shrinks to a centred end instead of bending into one
+//!    corner), except that when every edge of a junction is such a spur the
+//!    longest stays, so no skeleton vanishes. Dead-end corridors (constant
+//!    clearance, `L` large) are kept.
 //! 5. **Graph.** Skeleton cells with ≥ 3 skeleton 4-neighbours are junction
 //!    cells; 4-adjacent junction cells form one junction node (placed at its
 //!    cell of largest clearance), and a 2-neighbour cell between two
@@ -362,7 +364,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
             df
         };
         let free = |i: usize| !grid.blocked[i];
-        let ridge = lambda_ridge(dims, work_df, lambda_c, &free);
+        let ridge = lambda_ridge(dims, work_df, lambda_c, &grid.blocked);
         // Thinning keys: ignored obstacle cells first, then by clearance.
         let key: Vec<u64> = (0..n)
             .map(|i| {
@@ -434,13 +436,19 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
             break;
         }
         cand.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)).then(x.2.cmp(&y.2)));
-        let mut removed_at = vec![0u32; ex.graph.nodes.len()];
+        // All spurs of a junction go, unless every edge there is a spur: then
+        // the longest one stays (so no skeleton vanishes).
+        let mut spurs_at = vec![0u32; ex.graph.nodes.len()];
+        for &(j, _, _) in &cand {
+            spurs_at[j as usize] += 1;
+        }
+        let mut seen_at = vec![0u32; ex.graph.nodes.len()];
         for &(j, _, ei) in &cand {
-            // Keep at least two edges at every junction.
-            if removed_at[j as usize] + 2 >= gdeg[j as usize] {
+            let j_us = j as usize;
+            seen_at[j_us] += 1;
+            if spurs_at[j_us] >= gdeg[j_us] && seen_at[j_us] == spurs_at[j_us] {
                 continue;
             }
-            removed_at[j as usize] += 1;
             for &c in &ex.edge_cells[ei] {
                 if ex.node_of[c as usize] != j {
                     skel[c as usize] = false;
@@ -518,17 +526,12 @@ fn obstacle_components(grid: &Grid, d: Dims) -> (Vec<u32>, Vec<ObstacleBox>) {
 }
 
 /// Step 2: λ-medial ridge cells (see the module docs).
-fn lambda_ridge(
-    d: Dims,
-    df: &DistanceField,
-    lambda_c: f64,
-    free: &dyn Fn(usize) -> bool,
-) -> Vec<bool> {
+fn lambda_ridge(d: Dims, df: &DistanceField, lambda_c: f64, blocked: &[bool]) -> Vec<bool> {
     let n = d.w * d.h;
     let mut ridge = vec![false; n];
     let min_sep2 = 4.0 * lambda_c * lambda_c;
     for i in 0..n {
-        if !free(i) {
+        if blocked[i] {
             continue;
         }
         let (pc, pr) = ((i % d.w) as i64, (i / d.w) as i64);
@@ -536,7 +539,7 @@ fn lambda_ridge(
         for k in [0usize, 6] {
             // E and S: every 4-adjacent pair once.
             let Some(j) = d.nb(i, k) else { continue };
-            if !free(j) {
+            if blocked[j] {
                 continue;
             }
             let fq = df.feature[j];
@@ -579,10 +582,39 @@ fn thin(
     // Bucket queue over the distinct keys of the foreground (exact integer
     // keys, so the order is fixed): a cell re-queued with a key below the
     // current level goes into the current bucket. Within a bucket, FIFO.
-    let mut levels: Vec<u64> = (0..n).filter(|&i| fg[i]).map(|i| key[i]).collect();
-    levels.sort_unstable();
-    levels.dedup();
-    let level_of = |i: usize| levels.partition_point(|&k| k < key[i]);
+    // Rank of each key among the distinct keys: a dense table when the keys
+    // are small (always for squared distances: max ≤ (w² + h²)/4 + 1), else
+    // binary search in the sorted distinct keys.
+    let max_key = (0..n).filter(|&i| fg[i]).map(|i| key[i]).max().unwrap_or(0);
+    let dense = max_key as usize <= 4 * n + 1024;
+    let (rank, levels): (Vec<u32>, Vec<u64>) = if dense {
+        let mut rank = vec![u32::MAX; max_key as usize + 1];
+        for i in 0..n {
+            if fg[i] {
+                rank[key[i] as usize] = 0;
+            }
+        }
+        let mut levels = Vec::new();
+        for (k, r) in rank.iter_mut().enumerate() {
+            if *r == 0 {
+                *r = levels.len() as u32;
+                levels.push(k as u64);
+            }
+        }
+        (rank, levels)
+    } else {
+        let mut levels: Vec<u64> = (0..n).filter(|&i| fg[i]).map(|i| key[i]).collect();
+        levels.sort_unstable();
+        levels.dedup();
+        (Vec::new(), levels)
+    };
+    let level_of = |i: usize| {
+        if dense {
+            rank[key[i] as usize] as usize
+        } else {
+            levels.partition_point(|&k| k < key[i])
+        }
+    };
     let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); levels.len()];
     let mut inq = vec![false; n];
     for i in 0..n {
