@@ -1,18 +1,42 @@
 //! Command-line parsing and dispatch. Exit status: 0 success, 2 bad input or
 //! usage, 1 internal failure.
+//!
+//! Conventions (after Cargo and ripgrep): results go to files or stdout;
+//! progress bars, notes and the one-line summary go to stderr; `--quiet`
+//! silences everything but errors; errors print as `error: <what>` with the
+//! file, line and column first. Helpers every subcommand uses:
+//! [`progress`] (a bar hidden when quiet or when stderr is not a terminal),
+//! [`Ui::note`], [`Ui::summary`], [`bad_input`] (marks an error as exit
+//! status 2) and [`write_output`] (atomic write, see [`mtrc::fsutil`]).
 use clap::{Parser, Subcommand};
+use std::io::IsTerminal;
 
+pub mod bench;
 pub mod compile;
+pub mod demo;
+pub mod experiment;
 pub mod inspect;
 pub mod render;
-pub mod bench;
-pub mod experiment;
 pub mod replay;
-pub mod demo;
 
 /// The MTR compiler: monotonic tracking regions for group-following cameras.
 #[derive(Parser, Debug)]
-#[command(name = "mtrc", version, about, long_about = None)]
+#[command(
+    name = "mtrc",
+    version,
+    about,
+    long_about = None,
+    after_help = "\
+Examples:
+  mtrc compile maps/bars.geojson -o bars.mtr     compile a bundled map
+  mtrc inspect bars.mtr                          summarize a compiled map
+  mtrc render maps/bars.geojson -o bars.png      draw the map and its grid
+  mtrc render bars.mtr --layer mtr --mtr 3 -o mtr3.svg
+
+Map formats: Moving AI .map, PNG, PGM/PPM/PBM, GeoJSON, Polyanya and acd2d
+.poly, earcut .json, Wavefront .obj (see `mtrc render --help`).
+Exit status: 0 success, 2 bad input or usage, 1 internal failure."
+)]
 pub struct Cli {
     /// Print nothing but errors.
     #[arg(long, short, global = true)]
@@ -45,8 +69,125 @@ pub enum Command {
 /// Output settings shared by every subcommand.
 #[derive(Clone, Copy, Debug)]
 pub struct Ui {
+    /// `--quiet`: print nothing but errors.
     pub quiet: bool,
+    /// `--verbose`: print details (phase timings, notes).
     pub verbose: bool,
+}
+
+impl Ui {
+    /// Prints a detail line to stderr, only with `--verbose`.
+    pub fn note(&self, msg: impl core::fmt::Display) {
+        if self.verbose && !self.quiet {
+            eprintln!("note: {msg}");
+        }
+    }
+    /// Prints the closing summary line to stderr, unless `--quiet`.
+    pub fn summary(&self, msg: impl core::fmt::Display) {
+        if !self.quiet {
+            eprintln!("{msg}");
+        }
+    }
+}
+
+/// A progress bar of `len` steps labelled `msg`, drawn on stderr; hidden when
+/// `--quiet` or when stderr is not a terminal (so logs and tests stay clean).
+/// Call `.inc(n)` / `.set_position(n)`, then `.finish_and_clear()`.
+pub fn progress(ui: Ui, len: u64, msg: &str) -> indicatif::ProgressBar {
+    if ui.quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    let style = indicatif::ProgressStyle::with_template(
+        "{msg:>12.cyan.bold} [{bar:30}] {pos}/{len} ({elapsed})",
+    )
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+    .progress_chars("=> ");
+    bar.set_style(style);
+    bar.set_message(msg.to_string());
+    bar
+}
+
+/// How to read a map file: the options every map-reading subcommand takes
+/// (`#[command(flatten)] pub map: super::MapArgs`).
+#[derive(clap::Args, Debug, Clone)]
+pub struct MapArgs {
+    /// Cell size for rasterizing polygon maps, or the world size of one
+    /// character / pixel of grid and bitmap maps [default: 1].
+    #[arg(long, value_name = "UNITS")]
+    pub cell_size: Option<f64>,
+    /// Bitmaps: grey level 0-255 that separates obstacle from free.
+    #[arg(long, default_value_t = 128, value_name = "0-255")]
+    pub threshold: u8,
+    /// Bitmaps: which side of the threshold is obstacle.
+    #[arg(long, value_enum, default_value_t = ObstacleSide::Dark)]
+    pub obstacle: ObstacleSide,
+    /// Force the input format instead of guessing it from the extension: one
+    /// of movingai, png, pnm, geojson, earcut, poly, acd2d, obj.
+    #[arg(long, value_name = "FORMAT", value_parser = parse_format)]
+    pub format: Option<mtrc::read::Format>,
+}
+
+/// Which bitmap pixels are obstacles.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ObstacleSide {
+    /// Pixels darker than the threshold.
+    Dark,
+    /// Pixels at least as light as the threshold.
+    Light,
+}
+
+fn parse_format(s: &str) -> Result<mtrc::read::Format, String> {
+    mtrc::read::Format::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = mtrc::read::Format::ALL.iter().map(|f| f.name()).collect();
+        format!("expected one of {}", names.join(", "))
+    })
+}
+
+impl MapArgs {
+    /// The reader options these flags ask for.
+    pub fn read_options(&self) -> mtrc::read::ReadOptions {
+        mtrc::read::ReadOptions {
+            cell_size: self.cell_size,
+            threshold: self.threshold,
+            obstacle_dark: self.obstacle == ObstacleSide::Dark,
+            format: self.format,
+        }
+    }
+    /// Reads a map; errors are bad input (exit status 2).
+    pub fn read(&self, path: &std::path::Path) -> anyhow::Result<mtrc::map::Map> {
+        mtrc::read::read_map(path, &self.read_options()).map_err(bad_input)
+    }
+}
+
+/// Marks an error as bad input (exit status 2). The marker is not printed.
+/// Use as `read_map(p, &o).map_err(bad_input)?`.
+pub fn bad_input(e: impl Into<anyhow::Error>) -> anyhow::Error {
+    e.into().context(BadInput)
+}
+
+/// Writes an output file atomically; a failure names the file.
+pub fn write_output(path: &std::path::Path, bytes: &[u8]) -> anyhow::Result<()> {
+    mtrc::fsutil::write_atomic(path, bytes)
+        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
+}
+
+/// The message of an error chain without the [`BadInput`] marker and
+/// without repeating a cause that the previous message already ends with.
+pub fn error_message(e: &anyhow::Error) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    let marker = BadInput.to_string();
+    for c in e.chain().filter(|c| !c.is::<BadInput>()) {
+        let m = c.to_string();
+        if m == marker {
+            continue;
+        }
+        if parts.last().is_some_and(|p| p.ends_with(&m)) {
+            continue;
+        }
+        parts.push(m);
+    }
+    parts.join(": ")
 }
 
 pub fn main() -> i32 {
@@ -58,7 +199,10 @@ pub fn main() -> i32 {
             return code;
         }
     };
-    let ui = Ui { quiet: cli.quiet, verbose: cli.verbose };
+    let ui = Ui {
+        quiet: cli.quiet,
+        verbose: cli.verbose,
+    };
     let r = match cli.command {
         Command::Compile(a) => compile::run(a, ui),
         Command::Inspect(a) => inspect::run(a, ui),
@@ -71,7 +215,7 @@ pub fn main() -> i32 {
     match r {
         Ok(()) => 0,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", error_message(&e));
             exit_code(&e)
         }
     }
@@ -81,14 +225,20 @@ pub fn main() -> i32 {
 #[derive(Debug)]
 pub struct BadInput;
 
-impl std::fmt::Display for BadInput {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl core::fmt::Display for BadInput {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.write_str("bad input")
     }
 }
-impl std::error::Error for BadInput {}
+impl core::error::Error for BadInput {}
 
-/// 2 when the error chain says bad input, else 1.
+/// 2 when the error chain says bad input, else 1. (`anyhow` hides a
+/// context value inside its own wrapper, so `downcast_ref` is asked as well
+/// as every link of the chain.)
 pub fn exit_code(e: &anyhow::Error) -> i32 {
-    if e.chain().any(|c| c.is::<BadInput>()) { 2 } else { 1 }
+    if e.downcast_ref::<BadInput>().is_some() || e.chain().any(|c| c.is::<BadInput>()) {
+        2
+    } else {
+        1
+    }
 }

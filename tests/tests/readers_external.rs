@@ -1,0 +1,136 @@
+//! Every file of a supported format in the shared external map set reads
+//! without error, and the `.mesh` files give a clear "unsupported" error.
+//! Runs only where `../shared/maps/external` (or `$MTR_EXTERNAL_MAPS`) exists;
+//! the project's own copies in `maps/external/` are checked by
+//! `readers_bundled.rs` unconditionally.
+use mtrc::read::{ReadOptions, read_map};
+use std::path::PathBuf;
+
+fn external_dir() -> Option<PathBuf> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let candidates = [
+        std::env::var_os("MTR_EXTERNAL_MAPS").map(PathBuf::from),
+        Some(root.join("../shared/maps/external")),
+        Some(root.join("../../shared/maps/external")),
+        Some(PathBuf::from("/work/shared/maps/external")),
+    ];
+    candidates.into_iter().flatten().find(|p| p.is_dir())
+}
+
+/// Draws the map layer small: the cell image shows both free and blocked
+/// cells in the legend's colours, and the PNG encodes.
+fn render_smoke(m: &mtrc::map::Map) {
+    use mtrc::render::canvas::Shape;
+    use mtrc::render::{RenderOptions, Scene, render};
+    let scene = Scene {
+        name: &m.name,
+        grid: &m.grid,
+        polygons: m.polygons.as_ref(),
+        graph: None,
+        mtrs: &[],
+    };
+    let c = render(
+        &scene,
+        &RenderOptions {
+            max_px: 200,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let cells = c
+        .shapes
+        .iter()
+        .find_map(|s| match s {
+            Shape::Image { pixels, .. } => Some(pixels),
+            _ => None,
+        })
+        .expect("a cell image");
+    let white = cells
+        .iter()
+        .filter(|p| (p.0, p.1, p.2) == (255, 255, 255))
+        .count();
+    assert_eq!(white, m.grid.free_count(), "{}", m.name);
+    assert!(c.to_png().starts_with(b"\x89PNG"), "{}", m.name);
+}
+
+#[test]
+fn every_external_map_reads() {
+    let Some(dir) = external_dir() else {
+        eprintln!("no shared external maps here; skipping");
+        return;
+    };
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flat_map(|d| std::fs::read_dir(d.unwrap().path()).into_iter().flatten())
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .collect();
+    files.sort();
+    let mut read = 0;
+    for f in &files {
+        let ext = f.extension().and_then(|e| e.to_str()).unwrap_or("");
+        let mut r = read_map(f, &ReadOptions::default());
+        if let Err(mtrc::error::ReadError::TooLarge { .. }) = r {
+            // random-300.poly spans 100000 units: read it at a coarser cell size.
+            r = read_map(
+                f,
+                &ReadOptions {
+                    cell_size: Some(100.0),
+                    ..Default::default()
+                },
+            );
+        }
+        match ext {
+            "mesh" => {
+                let e = r.expect_err("mesh is unsupported").to_string();
+                assert!(e.contains("unsupported format"), "{e}");
+            }
+            _ => {
+                let m = r.unwrap_or_else(|e| panic!("{e}"));
+                assert!(m.grid.free_count() > 0, "{}: no free cell", f.display());
+                assert!(
+                    m.grid.free_count() < m.grid.len(),
+                    "{}: no blocked cell",
+                    f.display()
+                );
+                render_smoke(&m);
+                read += 1;
+            }
+        }
+    }
+    assert!(read >= 30, "read only {read} files");
+}
+
+/// The Polyanya polygonisation of DAO `arena` rasterizes back to the Moving
+/// AI grid it came from (with the rule's "edges on grid lines block
+/// nothing"), an end-to-end check of the rasterizer on real data.
+#[test]
+fn polygonised_arena_rasterizes_to_the_original_grid() {
+    let Some(dir) = external_dir() else {
+        eprintln!("no shared external maps here; skipping");
+        return;
+    };
+    let o = ReadOptions::default();
+    let grid = read_map(&dir.join("kei18-mapf-ir/arena.map"), &o)
+        .unwrap()
+        .grid;
+    let poly = read_map(&dir.join("eggeek-nav-mesh-oknn/arena.poly"), &o)
+        .unwrap()
+        .grid;
+    let (dx, dy) = (poly.origin[0] as i64, poly.origin[1] as i64);
+    let mut differ = vec![];
+    for r in 0..poly.height {
+        for c in 0..poly.width {
+            let want = grid.is_blocked(c as i64 + dx, r as i64 + dy);
+            if poly.blocked[poly.index(c, r)] != want {
+                differ.push((c, r));
+            }
+        }
+    }
+    assert!(
+        differ.is_empty(),
+        "{} cells differ: {:?}",
+        differ.len(),
+        &differ[..differ.len().min(20)]
+    );
+}
