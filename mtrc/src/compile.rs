@@ -57,6 +57,62 @@ pub enum CompileError {
     Threads(usize, String),
 }
 
+/// Supporting paths are at most this long: longer medial-axis edges are cut
+/// into equal pieces, each with its own MTR. [Unit: cells of arc length]
+/// Bounds the samples per path, so the per-cell work of the one-interval test
+/// is bounded and the compile time grows linearly with the free cells.
+pub const MAX_PATH_CELLS: f64 = 64.0;
+/// Deepest halving of an edge in the split pass (pieces of 1/2^k of it).
+pub const MAX_SPLIT_LEVELS: u32 = 6;
+/// The split pass makes no piece shorter than this. [Unit: cells]
+pub const MIN_PIECE_CELLS: f64 = 6.0;
+
+/// One MTR to build: the part `lo..hi` (fractions of arc length) of an edge.
+#[derive(Clone, Copy, Debug)]
+struct Job {
+    edge: u32,
+    lo: f64,
+    hi: f64,
+}
+
+/// Arc-length fraction of each skeleton cell of an edge: that of the closest
+/// point of the polyline to the cell centre, searched a few segments ahead of
+/// the previous cell's (the cells are in path order).
+fn skeleton_fractions(map: &Map, path: &Path, cells: &[u32]) -> Vec<f64> {
+    let g = &map.grid;
+    let mut out = Vec::with_capacity(cells.len());
+    let n = path.pts.len();
+    let mut seg = 0usize;
+    for &c in cells {
+        if n < 2 || path.length <= 0.0 {
+            out.push(0.0);
+            continue;
+        }
+        let (x, y) = g.coords(c as usize);
+        let p = g.center(x, y);
+        let mut best = (f64::INFINITY, seg, 0.0);
+        for s in seg..(seg + 8).min(n - 1) {
+            let (a, b) = (path.pts[s], path.pts[s + 1]);
+            let d = [b[0] - a[0], b[1] - a[1]];
+            let l2 = d[0] * d[0] + d[1] * d[1];
+            let t = if l2 > 0.0 {
+                (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let q = [a[0] + t * d[0] - p[0], a[1] + t * d[1] - p[1]];
+            let dist = q[0] * q[0] + q[1] * q[1];
+            if dist < best.0 {
+                best = (dist, s, t);
+            }
+        }
+        seg = best.1;
+        let len = path.cum[seg] + best.2 * (path.cum[seg + 1] - path.cum[seg]);
+        out.push((len / path.length).clamp(0.0, 1.0));
+    }
+    out
+}
+
 /// Extra counts of one compile, beyond [`CompileStats`].
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Diagnostics {
@@ -77,6 +133,8 @@ pub struct Diagnostics {
     pub uncovered_other: u64,
     /// Empty MTRs removed (edges whose own cells see nothing of them).
     pub empty_removed: u64,
+    /// Extra MTRs built on pieces of edges by the split pass.
+    pub split_mtrs: u64,
     /// Line-of-sight tests made by expansion and the coverage pass.
     pub los_tests: u64,
 }
@@ -187,44 +245,158 @@ fn pipeline(
     progress("medial axis", 1, 1);
 
     let vis = Visibility::for_map(map);
-    let label = expand::retraction_labels(g, &ma.edge_cells);
+    let ret = expand::retraction(g, &ma.edge_cells);
     lap("retraction", &mut phases);
 
     let n_edges = ma.graph.edges.len();
-    let done = AtomicU64::new(0);
-    progress("mtrs", 0, n_edges as u64);
-    let per_edge: Vec<(Vec<MtrCell>, EdgeCounts)> = (0..n_edges)
-        .into_par_iter()
-        .map_init(
-            || Scratch::new(g.len()),
-            |sc, e| {
-                let edge = &ma.graph.edges[e];
-                let seeds: &[u32] = ma.edge_cells.get(e).map(|v| v.as_slice()).unwrap_or(&[]);
-                let r = expand::expand_edge(g, &vis, &edge.polyline, seeds, &label, e as u32, sc);
-                let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-                progress("mtrs", d, n_edges as u64);
-                r
-            },
-        )
-        .collect();
-    lap("mtrs", &mut phases);
-    let mut cells: Vec<Vec<MtrCell>> = Vec::with_capacity(n_edges);
-    for (c, k) in per_edge {
-        diag.region_cells += k.region;
-        diag.region_left_out += k.region_left_out;
-        diag.los_tests += k.los_tests;
-        cells.push(c);
-    }
-
-    let paths: Vec<Path> = ma
+    let edge_paths: Vec<Path> = ma
         .graph
         .edges
         .iter()
         .map(|e| Path::new(&e.polyline))
         .collect();
-    coverage_pass(map, &vis, &paths, &label, &mut cells, &mut diag, progress);
-    lap("coverage", &mut phases);
+    // Arc-length fraction along its edge of every skeleton cell of the edge.
+    let cell_frac: Vec<Vec<f64>> = (0..n_edges)
+        .map(|e| skeleton_fractions(map, &edge_paths[e], &ma.edge_cells[e]))
+        .collect();
+    let frac_of = |c: usize| -> f64 {
+        let e = ret.label[c] as usize;
+        cell_frac[e]
+            .get(ret.source[c] as usize)
+            .copied()
+            .unwrap_or(0.0)
+    };
 
+    // Level 0: one job per edge, the whole edge.
+    // Level 0: every edge cut into pieces of at most MAX_PATH_CELLS.
+    let base_pieces: Vec<u32> = edge_paths
+        .iter()
+        .map(|p| ((p.length / (MAX_PATH_CELLS * g.cell_size)).ceil() as u32).clamp(1, 1 << 20))
+        .collect();
+    let mut jobs: Vec<Job> = Vec::new();
+    for (e, &n) in base_pieces.iter().enumerate() {
+        for j in 0..n {
+            jobs.push(Job {
+                edge: e as u32,
+                lo: j as f64 / n as f64,
+                hi: (j + 1) as f64 / n as f64,
+            });
+        }
+    }
+    let mut cells: Vec<Vec<MtrCell>> = Vec::new();
+    let mut paths: Vec<Path> = Vec::new();
+    let mut edge_of: Vec<u32> = Vec::new();
+    let done = AtomicU64::new(0);
+    let mut level = 0u32;
+    loop {
+        let total = jobs.len() as u64;
+        progress("mtrs", 0, total);
+        done.store(0, Ordering::Relaxed);
+        let results: Vec<(Path, Vec<MtrCell>, EdgeCounts)> = jobs
+            .par_iter()
+            .map_init(
+                || Scratch::new(g.len()),
+                |sc, job| {
+                    let e = job.edge as usize;
+                    let whole = job.lo == 0.0 && job.hi == 1.0;
+                    let path = if whole {
+                        edge_paths[e].clone()
+                    } else {
+                        Path::new(&edge_paths[e].sub(job.lo, job.hi))
+                    };
+                    let seeds: Vec<u32> = ma.edge_cells[e]
+                        .iter()
+                        .zip(&cell_frac[e])
+                        .filter(|(_, f)| whole || (**f >= job.lo && **f <= job.hi))
+                        .map(|(c, _)| *c)
+                        .collect();
+                    let in_region = |c: u32| {
+                        ret.label[c as usize] == job.edge
+                            && (whole || {
+                                let f = frac_of(c as usize);
+                                f >= job.lo && f <= job.hi
+                            })
+                    };
+                    let (cs, k) = expand::expand_edge(g, &vis, &path.pts, &seeds, &in_region, sc);
+                    let d = done.fetch_add(1, Ordering::Relaxed) + 1;
+                    progress("mtrs", d, total);
+                    (path, cs, k)
+                },
+            )
+            .collect();
+        for (job, (p, c, k)) in jobs.iter().zip(results) {
+            diag.los_tests += k.los_tests;
+            paths.push(p);
+            cells.push(c);
+            edge_of.push(job.edge);
+        }
+        if level == 0 {
+            let mut own = vec![false; g.len()];
+            for (cs, &e) in cells.iter().zip(&edge_of) {
+                for c in cs {
+                    if ret.label[c.cell as usize] == e {
+                        own[c.cell as usize] = true;
+                    }
+                }
+            }
+            for (c, &l) in ret.label.iter().enumerate() {
+                if l != u32::MAX {
+                    diag.region_cells += 1;
+                    if !own[c] {
+                        diag.region_left_out += 1;
+                    }
+                }
+            }
+        }
+        coverage_pass(map, &vis, &paths, &mut cells, &mut diag, progress);
+        // Split pass: an edge that leaves cells of its own retraction region
+        // uncovered gets MTRs on halves, quarters, ... of its path, only for
+        // the pieces whose part of the region holds an uncovered cell.
+        level += 1;
+        if level > MAX_SPLIT_LEVELS {
+            break;
+        }
+        let mut covered = vec![false; g.len()];
+        for cs in &cells {
+            for c in cs {
+                covered[c.cell as usize] = true;
+            }
+        }
+        let mut want: Vec<(u32, u32)> = Vec::new();
+        #[allow(clippy::needless_range_loop)] // c indexes three arrays and is a cell id
+        for c in 0..g.len() {
+            if g.blocked[c] || covered[c] || ret.label[c] == u32::MAX {
+                continue;
+            }
+            let e = ret.label[c];
+            let pieces = base_pieces[e as usize] << level;
+            if edge_paths[e as usize].length / (pieces as f64) < MIN_PIECE_CELLS * g.cell_size {
+                continue;
+            }
+            let j = ((frac_of(c) * pieces as f64) as u32).min(pieces - 1);
+            want.push((e, j));
+        }
+        want.sort_unstable();
+        want.dedup();
+        if want.is_empty() {
+            break;
+        }
+        jobs = want
+            .into_iter()
+            .map(|(e, j)| {
+                let pieces = (base_pieces[e as usize] << level) as f64;
+                Job {
+                    edge: e,
+                    lo: j as f64 / pieces,
+                    hi: (j + 1) as f64 / pieces,
+                }
+            })
+            .collect();
+        diag.split_mtrs += jobs.len() as u64;
+    }
+    lap("mtrs", &mut phases);
+
+    explain_uncovered(map, &ret.label, &cells, &mut diag);
     let ids: Vec<Vec<u32>> = cells
         .iter()
         .map(|cs| cs.iter().map(|c| c.cell).collect())
@@ -239,7 +411,7 @@ fn pipeline(
         let p = &paths[e];
         mtrs.push(Mtr {
             id: mtrs.len() as u32,
-            edge: e as u32,
+            edge: edge_of[e],
             path: p.pts.clone(),
             cum_length: p.cum.clone(),
             length: p.length,
@@ -265,8 +437,8 @@ fn pipeline(
         free_cells: g.free_count() as u64,
         ma_nodes: ma.graph.nodes.len() as u64,
         ma_edges: n_edges as u64,
-        mtrs_before_pruning: n_edges as u64,
-        dominated_removed: (n_edges - mtrs.len()) as u64,
+        mtrs_before_pruning: ids.len() as u64,
+        dominated_removed: (ids.len() - mtrs.len()) as u64,
         covered_cells: covered.iter().filter(|c| **c).count() as u64,
         entries: kept_ids.iter().map(|m| m.len() as u64).sum(),
         phases,
@@ -289,7 +461,6 @@ fn coverage_pass(
     map: &Map,
     vis: &Visibility,
     paths: &[Path],
-    label: &[u32],
     cells: &mut [Vec<MtrCell>],
     diag: &mut Diagnostics,
     progress: &(dyn Fn(&str, u64, u64) + Sync),
@@ -354,14 +525,25 @@ fn coverage_pass(
             added_total += 1;
         }
     }
-    diag.coverage_added = added_total;
+    diag.coverage_added += added_total;
+}
+
+/// Counts the uncovered free cells by reason (see [`Diagnostics`]).
+fn explain_uncovered(map: &Map, label: &[u32], cells: &[Vec<MtrCell>], diag: &mut Diagnostics) {
+    let g = &map.grid;
+    let mut owners = vec![false; g.len()];
+    for cs in cells {
+        for c in cs {
+            owners[c.cell as usize] = true;
+        }
+    }
     for c in 0..g.len() {
-        if g.blocked[c] || !owners[c].is_empty() {
+        if g.blocked[c] || owners[c] {
             continue;
         }
         if label[c] == u32::MAX {
             diag.uncovered_no_edge += 1;
-        } else if expand::neighbours4(g, c as u32).any(|n| !owners[n as usize].is_empty()) {
+        } else if expand::neighbours4(g, c as u32).any(|n| owners[n as usize]) {
             diag.uncovered_pieces += 1;
         } else {
             diag.uncovered_other += 1;

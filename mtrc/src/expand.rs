@@ -99,6 +99,20 @@ impl Path {
         }
     }
 
+    /// The part of the path between fractions `lo` and `hi` (0 ≤ lo ≤ hi ≤ 1)
+    /// of its arc length, as a polyline.
+    pub fn sub(&self, lo: f64, hi: f64) -> Vec<Point> {
+        let (dl, dh) = (lo * self.length, hi * self.length);
+        let mut v = vec![self.at(lo)];
+        for (k, &c) in self.cum.iter().enumerate() {
+            if c > dl && c < dh {
+                v.push(self.pts[k]);
+            }
+        }
+        v.push(self.at(hi));
+        v
+    }
+
     /// The point at fraction `u` (0..=1) of the arc length.
     pub fn at(&self, u: f64) -> Point {
         let n = self.pts.len();
@@ -141,30 +155,42 @@ impl Samples {
     }
 }
 
-/// Label every free cell with the edge whose skeleton cell reaches it first in
-/// a 4-connected BFS (ties: the lower edge id); `u32::MAX` where no skeleton
-/// cell is reachable. [Size: grid.len()]
-pub fn retraction_labels(grid: &Grid, edge_cells: &[Vec<u32>]) -> Vec<u32> {
+/// The retraction regions: for every free cell, the edge whose skeleton cell
+/// reaches it first in a 4-connected BFS (ties: the lower edge id, then the
+/// lower position), and that skeleton cell's position in the edge's cell list.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Retraction {
+    /// Edge id per cell; `u32::MAX` where no skeleton cell is reachable
+    /// (and on blocked cells). [Size: grid.len()]
+    pub label: Vec<u32>,
+    /// Index into `edge_cells[label]` of the skeleton cell the cell retracts
+    /// to. [Size: grid.len()]
+    pub source: Vec<u32>,
+}
+
+/// Label every free cell with its retraction edge; see [`Retraction`].
+pub fn retraction(grid: &Grid, edge_cells: &[Vec<u32>]) -> Retraction {
     let n = grid.len();
     let mut label = vec![u32::MAX; n];
-    let mut queue: Vec<u32> = Vec::new();
+    let mut source = vec![u32::MAX; n];
+    let mut frontier: Vec<u32> = Vec::new();
     for (e, cells) in edge_cells.iter().enumerate() {
-        for &c in cells {
+        for (k, &c) in cells.iter().enumerate() {
             let c = c as usize;
             if c < n && !grid.blocked[c] && label[c] == u32::MAX {
                 label[c] = e as u32;
-                queue.push(c as u32);
+                source[c] = k as u32;
+                frontier.push(c as u32);
             }
         }
     }
-    // Layered so that ties go to the lower label deterministically.
-    let mut frontier = queue;
+    // Layered so that ties go to the lower (label, source) deterministically.
     while !frontier.is_empty() {
-        let mut next: Vec<(u32, u32)> = Vec::new();
+        let mut next: Vec<(u32, u32, u32)> = Vec::new();
         for &c in &frontier {
             for nb in neighbours4(grid, c) {
                 if label[nb as usize] == u32::MAX {
-                    next.push((nb, label[c as usize]));
+                    next.push((nb, label[c as usize], source[c as usize]));
                 }
             }
         }
@@ -172,13 +198,19 @@ pub fn retraction_labels(grid: &Grid, edge_cells: &[Vec<u32>]) -> Vec<u32> {
         next.dedup_by_key(|p| p.0);
         frontier = next
             .into_iter()
-            .map(|(c, l)| {
+            .map(|(c, l, k)| {
                 label[c as usize] = l;
+                source[c as usize] = k;
                 c
             })
             .collect();
     }
-    label
+    Retraction { label, source }
+}
+
+/// Just the edge labels of [`retraction`].
+pub fn retraction_labels(grid: &Grid, edge_cells: &[Vec<u32>]) -> Vec<u32> {
+    retraction(grid, edge_cells).label
 }
 
 /// Free 4-neighbours of cell `c`.
@@ -241,10 +273,6 @@ impl Scratch {
 /// Counters of one edge's expansion.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct EdgeCounts {
-    /// Cells of the edge's retraction region. [Unit: cells]
-    pub region: u64,
-    /// Of those, cells not in the MTR. [Unit: cells]
-    pub region_left_out: u64,
     /// Line-of-sight tests made.
     pub los_tests: u64,
 }
@@ -296,6 +324,10 @@ impl Edge<'_> {
             while l < last && self.see(x, l + 1) {
                 l += 1;
             }
+        }
+        // A run of one sample is a grazing contact, not an interval.
+        if l == f && last > 1 {
+            return None;
         }
         // Outside check: no second piece anywhere else on π (f − 1 and l + 1
         // are known invisible, or off the ends).
@@ -359,16 +391,15 @@ impl Edge<'_> {
     }
 }
 
-/// Build the MTR of one edge: see the module docs. `label` is
-/// [`retraction_labels`]; `e` this edge's id in it; `seeds` its skeleton
-/// cells (if empty, the cells under the polyline's vertices are used).
+/// Build the MTR of one supporting path: see the module docs. `in_region`
+/// tells the cells of its retraction region (phase 1); `seeds` are its
+/// skeleton cells (if empty, the cells under the polyline's vertices).
 pub fn expand_edge(
     grid: &Grid,
     vis: &Visibility,
     polyline: &[Point],
     seeds: &[u32],
-    label: &[u32],
-    e: u32,
+    in_region: &dyn Fn(u32) -> bool,
     scratch: &mut Scratch,
 ) -> (Vec<MtrCell>, EdgeCounts) {
     let mut counts = EdgeCounts::default();
@@ -448,7 +479,7 @@ pub fn expand_edge(
                 for nb in neighbours4(grid, c) {
                     let st = scratch.state(nb);
                     let retry = phase == 1 && st == 2;
-                    if (st == 0 || retry) && (phase == 1 || label[nb as usize] == e) {
+                    if (st == 0 || retry) && (phase == 1 || in_region(nb)) {
                         scratch.set(nb, 3);
                         cand.push(nb);
                     }
@@ -493,14 +524,6 @@ pub fn expand_edge(
         let (s, t) = ed.refine(center(c), scratch.lo[c as usize], scratch.hi[c as usize]);
         cells.push(MtrCell { cell: c, s, t });
     }
-    for (i, &l) in label.iter().enumerate() {
-        if l == e {
-            counts.region += 1;
-            if scratch.state(i as u32) != 1 {
-                counts.region_left_out += 1;
-            }
-        }
-    }
     counts.los_tests = ed.tests;
     (cells, counts)
 }
@@ -532,6 +555,9 @@ pub fn full_interval(vis: &Visibility, path: &Path, spacing: f64, x: Point) -> O
         prev = v;
     }
     let f = first?;
+    if f == end && last > 1 {
+        return None;
+    }
     Some(ed.refine(x, f, end))
 }
 
@@ -580,9 +606,16 @@ mod tests {
         let label = retraction_labels(&g, core::slice::from_ref(&seeds));
         let vis = Visibility::Grid(g.clone());
         let mut sc = Scratch::new(g.len());
-        let (cells, counts) = expand_edge(&g, &vis, &poly, &seeds, &label, 0, &mut sc);
+        let (cells, counts) = expand_edge(
+            &g,
+            &vis,
+            &poly,
+            &seeds,
+            &|c| label[c as usize] == 0,
+            &mut sc,
+        );
         assert_eq!(cells.len(), g.free_count(), "{cells:?}");
-        assert_eq!(counts.region_left_out, 0);
+        assert!(counts.los_tests > 0);
         for c in &cells {
             assert!(0.0 <= c.s && c.s <= c.t && c.t <= 1.0);
         }
@@ -593,7 +626,14 @@ mod tests {
         let c = cells.iter().find(|c| c.cell == 54).unwrap();
         assert!(c.t == 1.0 && c.s > 0.2, "{c:?}");
         // Deterministic with fresh scratch and a reused one.
-        let (again, _) = expand_edge(&g, &vis, &poly, &seeds, &label, 0, &mut sc);
+        let (again, _) = expand_edge(
+            &g,
+            &vis,
+            &poly,
+            &seeds,
+            &|c| label[c as usize] == 0,
+            &mut sc,
+        );
         assert_eq!(cells, again);
     }
 
@@ -616,7 +656,14 @@ mod tests {
         let label = retraction_labels(&g, core::slice::from_ref(&seeds));
         let vis = Visibility::Grid(g.clone());
         let mut sc = Scratch::new(g.len());
-        let (cells, _) = expand_edge(&g, &vis, &poly, &seeds, &label, 0, &mut sc);
+        let (cells, _) = expand_edge(
+            &g,
+            &vis,
+            &poly,
+            &seeds,
+            &|c| label[c as usize] == 0,
+            &mut sc,
+        );
         let has = |c: u32, r: u32| cells.iter().any(|m| m.cell == r * 13 + c);
         assert!(has(6, 2));
         assert!(!has(6, 6), "directly behind the pillar: two pieces");
