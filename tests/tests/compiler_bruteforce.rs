@@ -42,7 +42,11 @@ fn cell_free(g: &Grid, x: f64, y: f64) -> bool {
 }
 
 fn blocked_at(g: &Grid, c: i64, r: i64) -> bool {
-    c < 0 || r < 0 || c >= g.width as i64 || r >= g.height as i64 || g.blocked[(r * g.width as i64 + c) as usize]
+    c < 0
+        || r < 0
+        || c >= g.width as i64
+        || r >= g.height as i64
+        || g.blocked[(r * g.width as i64 + c) as usize]
 }
 
 /// Dense-sampling line of sight on a grid.
@@ -57,7 +61,10 @@ fn grid_los_naive(g: &Grid, a: Point, b: Point) -> bool {
         if !cell_free(g, x, y) {
             return false;
         }
-        let c = (((x - g.origin[0]) / g.cell_size).floor() as i64, ((y - g.origin[1]) / g.cell_size).floor() as i64);
+        let c = (
+            ((x - g.origin[0]) / g.cell_size).floor() as i64,
+            ((y - g.origin[1]) / g.cell_size).floor() as i64,
+        );
         if let Some(p) = prev
             && p.0 != c.0
             && p.1 != c.1
@@ -81,9 +88,19 @@ struct PolyNaive {
 }
 
 fn bbox(pts: &[Point]) -> [f64; 4] {
-    let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    let mut b = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
     for p in pts {
-        b = [b[0].min(p[0]), b[1].min(p[1]), b[2].max(p[0]), b[3].max(p[1])];
+        b = [
+            b[0].min(p[0]),
+            b[1].min(p[1]),
+            b[2].max(p[0]),
+            b[3].max(p[1]),
+        ];
     }
     b
 }
@@ -97,34 +114,58 @@ impl PolyNaive {
         let pm = m.polygons.as_ref()?;
         let mut polys = Vec::new();
         if let Some(b) = &pm.boundary {
-            polys.push((true, std::iter::once(b.outer.clone()).chain(b.holes.iter().cloned()).collect()));
+            polys.push((
+                true,
+                core::iter::once(b.outer.clone())
+                    .chain(b.holes.iter().cloned())
+                    .collect(),
+            ));
         }
         for o in &pm.obstacles {
-            polys.push((false, std::iter::once(o.outer.clone()).chain(o.holes.iter().cloned()).collect()));
+            polys.push((
+                false,
+                core::iter::once(o.outer.clone())
+                    .chain(o.holes.iter().cloned())
+                    .collect(),
+            ));
         }
         let segs = pm.segments();
         let seg_box = segs.iter().map(|s| bbox(s)).collect();
-        let poly_box = polys.iter().map(|(_, r): &(bool, Vec<Vec<Point>>)| bbox(&r[0])).collect();
-        Some(PolyNaive { segs, seg_box, polys, poly_box })
+        let poly_box = polys
+            .iter()
+            .map(|(_, r): &(bool, Vec<Vec<Point>>)| bbox(&r[0]))
+            .collect();
+        Some(PolyNaive {
+            segs,
+            seg_box,
+            polys,
+            poly_box,
+        })
     }
     fn in_ring(ring: &[Point], p: Point) -> bool {
         let mut inside = false;
         for i in 0..ring.len() {
             let (u, v) = (ring[i], ring[(i + 1) % ring.len()]);
-            if (u[1] > p[1]) != (v[1] > p[1]) && p[0] < u[0] + (p[1] - u[1]) / (v[1] - u[1]) * (v[0] - u[0]) {
+            if (u[1] > p[1]) != (v[1] > p[1])
+                && p[0] < u[0] + (p[1] - u[1]) / (v[1] - u[1]) * (v[0] - u[0])
+            {
                 inside = !inside;
             }
         }
         inside
     }
     fn blocked_point(&self, p: Point) -> bool {
-        self.polys.iter().zip(&self.poly_box).any(|((bd, rings), b)| {
-            if !*bd && (p[0] < b[0] || p[0] > b[2] || p[1] < b[1] || p[1] > b[3]) {
-                return false;
-            }
-            let inside = Self::in_ring(&rings[0], p) && !rings[1..].iter().any(|r| Self::in_ring(r, p));
-            *bd != inside
-        })
+        self.polys
+            .iter()
+            .zip(&self.poly_box)
+            .any(|((bd, rings), b)| {
+                if !*bd && (p[0] < b[0] || p[0] > b[2] || p[1] < b[1] || p[1] > b[3]) {
+                    return false;
+                }
+                let inside =
+                    Self::in_ring(&rings[0], p) && !rings[1..].iter().any(|r| Self::in_ring(r, p));
+                *bd != inside
+            })
     }
     fn los(&self, a: Point, b: Point) -> bool {
         let q = bbox(&[a, b]);
@@ -148,8 +189,15 @@ impl PolyNaive {
 fn path_at(path: &[Point], cum: &[f64], u: f64) -> Point {
     let d = u * cum[cum.len() - 1];
     let j = cum.partition_point(|&c| c < d).clamp(1, path.len() - 1);
-    let f = if cum[j] > cum[j - 1] { (d - cum[j - 1]) / (cum[j] - cum[j - 1]) } else { 0.0 };
-    [path[j - 1][0] + f * (path[j][0] - path[j - 1][0]), path[j - 1][1] + f * (path[j][1] - path[j - 1][1])]
+    let f = if cum[j] > cum[j - 1] {
+        (d - cum[j - 1]) / (cum[j] - cum[j - 1])
+    } else {
+        0.0
+    };
+    [
+        path[j - 1][0] + f * (path[j][0] - path[j - 1][0]),
+        path[j - 1][1] + f * (path[j][1] - path[j - 1][1]),
+    ]
 }
 
 #[derive(Default, Debug)]
@@ -205,14 +253,20 @@ fn check(map: &Map, c: &Compiled) -> Report {
         // δ in parameter units and in samples.
         let delta = (0.5 * g.cell_size / len.max(1e-12)) + 2.0 * du;
         let tol = ((0.5 * g.cell_size / len.max(1e-12)) / du).ceil() as usize + 1;
-        let pts: Vec<Point> = (0..=n).map(|i| path_at(&m.path, &m.cum_length, i as f64 * du)).collect();
+        let pts: Vec<Point> = (0..=n)
+            .map(|i| path_at(&m.path, &m.cum_length, i as f64 * du))
+            .collect();
         let step = (m.cells.len() / PER_MTR).max(1);
         for mc in m.cells.iter().step_by(step) {
             rep.checked += 1;
             let (cx, cy) = g.coords(mc.cell as usize);
             let x = g.center(cx, cy);
             if !(0.0 <= mc.s && mc.s <= mc.t && mc.t <= 1.0) || g.blocked[mc.cell as usize] {
-                rep.failures.push(format!("MTR {} cell {:?}: bad entry {mc:?}", m.id, (cx, cy)));
+                rep.failures.push(format!(
+                    "MTR {} cell {:?}: bad entry {mc:?}",
+                    m.id,
+                    (cx, cy)
+                ));
                 continue;
             }
             let vis: Vec<bool> = pts.iter().map(|&p| los(x, p)).collect();
@@ -234,7 +288,9 @@ fn check(map: &Map, c: &Compiled) -> Report {
                     m.id,
                     (cx, cy),
                     r.len(),
-                    r.iter().map(|x| (x.0 as f64 * du, x.1 as f64 * du)).collect::<Vec<_>>(),
+                    r.iter()
+                        .map(|x| (x.0 as f64 * du, x.1 as f64 * du))
+                        .collect::<Vec<_>>(),
                     mc.s,
                     mc.t
                 ));
@@ -256,7 +312,11 @@ fn check(map: &Map, c: &Compiled) -> Report {
 }
 
 fn no_subsets(c: &Compiled) -> Result<(), String> {
-    let sets: Vec<BTreeSet<u32>> = c.mtrs.iter().map(|m| m.cells.iter().map(|x| x.cell).collect()).collect();
+    let sets: Vec<BTreeSet<u32>> = c
+        .mtrs
+        .iter()
+        .map(|m| m.cells.iter().map(|x| x.cell).collect())
+        .collect();
     for i in 0..sets.len() {
         for j in 0..sets.len() {
             if i != j && sets[i].is_subset(&sets[j]) {
@@ -275,9 +335,16 @@ fn same_ignoring_times(a: &Compiled, b: &Compiled) -> bool {
 }
 
 fn check_file(path: &Path, full_determinism: bool) -> Result<String, String> {
-    let map = read_map(path, &ReadOptions::default()).map_err(|e| format!("{}: {e}", path.display()))?;
-    let p1 = CompileParams { threads: Some(1), ..CompileParams::default() };
-    let p2 = CompileParams { threads: Some(2), ..CompileParams::default() };
+    let map =
+        read_map(path, &ReadOptions::default()).map_err(|e| format!("{}: {e}", path.display()))?;
+    let p1 = CompileParams {
+        threads: Some(1),
+        ..CompileParams::default()
+    };
+    let p2 = CompileParams {
+        threads: Some(2),
+        ..CompileParams::default()
+    };
     let c = match compile(&map, &p2) {
         Ok(c) => c,
         Err(e) => return Ok(format!("{}: not compiled: {e}", path.display())),
@@ -291,7 +358,10 @@ fn check_file(path: &Path, full_determinism: bool) -> Result<String, String> {
             return Err(format!("{}: compile is not deterministic", path.display()));
         }
         if mtrc::mtrfile::to_bytes(&c) != mtrc::mtrfile::to_bytes(&one) {
-            return Err(format!("{}: .mtr bytes differ between 1 and 2 threads", path.display()));
+            return Err(format!(
+                "{}: .mtr bytes differ between 1 and 2 threads",
+                path.display()
+            ));
         }
     }
     let line = format!(
@@ -318,7 +388,10 @@ fn files_in(dir: &Path) -> Vec<PathBuf> {
     v.retain(|p| {
         p.is_file()
             && p.extension().and_then(|e| e.to_str()).is_some_and(|e| {
-                ["map", "png", "pgm", "ppm", "pbm", "geojson", "poly", "json", "obj"].contains(&e)
+                [
+                    "map", "png", "pgm", "ppm", "pbm", "geojson", "poly", "json", "obj",
+                ]
+                .contains(&e)
             })
     });
     v.sort();
@@ -355,10 +428,16 @@ fn bundled_maps() {
 fn directories_from_env() {
     match std::env::var("MTR_CHECK_DIRS") {
         Ok(v) => {
-            let dirs: Vec<PathBuf> = v.split(':').filter(|s| !s.is_empty()).map(PathBuf::from).collect();
+            let dirs: Vec<PathBuf> = v
+                .split(':')
+                .filter(|s| !s.is_empty())
+                .map(PathBuf::from)
+                .collect();
             run_dirs(&dirs, false);
         }
-        Err(_) => println!("SKIPPED: set MTR_CHECK_DIRS=dir1:dir2 to brute-force check the maps there"),
+        Err(_) => {
+            println!("SKIPPED: set MTR_CHECK_DIRS=dir1:dir2 to brute-force check the maps there")
+        }
     }
 }
 
