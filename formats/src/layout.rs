@@ -32,13 +32,10 @@ pub const QUANT: u32 = 65535;
 /// arithmetic inside `i64`, see the runtime).
 pub const MAX_SIDE: u32 = 1 << 16;
 
-/// Header flag: entries store the MTR id as `u32` (8-byte entries) instead
-/// of `u16` (6-byte entries).
-pub const FLAG_WIDE_IDS: u32 = 1 << 0;
 /// Header flag: per-cell deltas are `u16` instead of `u8`.
-pub const FLAG_WIDE_DELTAS: u32 = 1 << 1;
+pub const FLAG_WIDE_DELTAS: u32 = 1 << 0;
 /// All flags defined in version 1; any other bit set is an error.
-pub const KNOWN_FLAGS: u32 = FLAG_WIDE_IDS | FLAG_WIDE_DELTAS;
+pub const KNOWN_FLAGS: u32 = FLAG_WIDE_DELTAS;
 
 /// Section kinds, in the order they must appear in the section table and in
 /// the file.
@@ -157,10 +154,119 @@ pub struct MtrRecord {
     pub overlap_count: U32,
 }
 
-/// Size of an entry with `u16` ids. [Unit: bytes]
-pub const ENTRY_LEN_NARROW: usize = 6;
-/// Size of an entry with `u32` ids. [Unit: bytes]
-pub const ENTRY_LEN_WIDE: usize = 8;
+/// Entry tag (bits 7..6 of an entry's first byte): the interval is `[0, 1]`;
+/// no `s`, `t` bytes follow.
+pub const TAG_FULL: u8 = 0;
+/// Entry tag: the interval is `[0, t]`, `t < 1`; `t` follows.
+pub const TAG_TO_T: u8 = 1;
+/// Entry tag: the interval is `[s, 1]`, `s > 0`; `s` follows.
+pub const TAG_FROM_S: u8 = 2;
+/// Entry tag: the interval is `[s, t]`, `0 < s ≤ t < 1`; `s`, `t` follow.
+pub const TAG_BOTH: u8 = 3;
+/// Id-delta value in the first byte meaning "a LEB128 varint follows".
+pub const DELTA_ESCAPE: u8 = 63;
+
+/// One decoded entry of a cell's entry stream (see FORMAT.md §5.4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct RawEntry {
+    /// MTR id.
+    pub mtr: u32,
+    /// Quantized start.
+    pub s: u16,
+    /// Quantized end.
+    pub t: u16,
+}
+
+/// Why an entry stream cannot be decoded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EntryFault {
+    /// The stream ends inside an entry.
+    Truncated,
+    /// The id varint is overlong, too big, or the id overflows `u32`.
+    Id,
+    /// A value is stored that its tag's canonical form excludes (e.g. a
+    /// `[s, t]` tag with `s = 0`), or `s > t`.
+    NonCanonical,
+}
+
+/// Decodes the entry at the start of `bytes`; `prev` is the previous
+/// entry's MTR id in the same cell (`None` for the first). Returns the
+/// entry and its length in bytes.
+#[inline]
+pub fn decode_entry(bytes: &[u8], prev: Option<u32>) -> Result<(RawEntry, usize), EntryFault> {
+    let (&b0, rest) = bytes.split_first().ok_or(EntryFault::Truncated)?;
+    let tag = b0 >> 6;
+    let mut used = 1usize;
+    let mut delta = u32::from(b0 & 0x3F);
+    let mut rest = rest;
+    if b0 & 0x3F == DELTA_ESCAPE {
+        // LEB128, at most 5 bytes, minimal (no trailing zero group).
+        let mut v: u64 = 0;
+        let mut shift = 0u32;
+        loop {
+            let (&b, r) = rest.split_first().ok_or(EntryFault::Truncated)?;
+            rest = r;
+            used = used.saturating_add(1);
+            v |= u64::from(b & 0x7F) << shift;
+            if b & 0x80 == 0 {
+                if b == 0 && shift > 0 {
+                    return Err(EntryFault::Id);
+                }
+                break;
+            }
+            shift = shift.saturating_add(7);
+            if shift >= 35 {
+                return Err(EntryFault::Id);
+            }
+        }
+        delta = u32::try_from(
+            v.checked_add(u64::from(DELTA_ESCAPE))
+                .ok_or(EntryFault::Id)?,
+        )
+        .map_err(|_| EntryFault::Id)?;
+    }
+    let base = match prev {
+        None => 0u32,
+        Some(p) => p.checked_add(1).ok_or(EntryFault::Id)?,
+    };
+    let mtr = base.checked_add(delta).ok_or(EntryFault::Id)?;
+    let mut take = || -> Result<u16, EntryFault> {
+        match rest {
+            [a, b, r @ ..] => {
+                rest = r;
+                used = used.saturating_add(2);
+                Ok(u16::from_le_bytes([*a, *b]))
+            }
+            _ => Err(EntryFault::Truncated),
+        }
+    };
+    let (s, t) = match tag {
+        TAG_FULL => (0, u16::MAX),
+        TAG_TO_T => {
+            let t = take()?;
+            if t == u16::MAX {
+                return Err(EntryFault::NonCanonical);
+            }
+            (0, t)
+        }
+        TAG_FROM_S => {
+            let s = take()?;
+            if s == 0 {
+                return Err(EntryFault::NonCanonical);
+            }
+            (s, u16::MAX)
+        }
+        _ => {
+            let s = take()?;
+            let t = take()?;
+            if s == 0 || t == u16::MAX || s > t {
+                return Err(EntryFault::NonCanonical);
+            }
+            (s, t)
+        }
+    };
+    Ok((RawEntry { mtr, s, t }, used))
+}
 /// Size of [`MtrRecord`]. [Unit: bytes]
 pub const MTR_RECORD_LEN: usize = 24;
 

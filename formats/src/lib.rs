@@ -45,4 +45,4 @@ pub mod write;
 
 pub use error::{Check, LoadError};
 pub use layout::{dequantize, quantize};
-pub use read::{Entry, MtrFile, MtrRecordView};
+pub use read::{CellEntries, Entry, MtrFile, MtrRecordView};

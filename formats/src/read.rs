@@ -21,15 +21,43 @@ use zerocopy::little_endian::{F32, U32};
 
 /// One interval entry as stored: MTR id and quantized ends (`q / 65535`
 /// of |π|).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Entry {
-    /// MTR id, `< mtr_count`.
-    pub mtr: u32,
-    /// Quantized start of the interval.
-    pub s: u16,
-    /// Quantized end, `s <= t`.
-    pub t: u16,
+pub type Entry = RawEntry;
+
+/// Iterator over the entries of one cell (decodes its byte stream). Made
+/// by [`MtrFile::cell_entries`]; yields entries in increasing MTR id.
+#[derive(Clone, Debug)]
+pub struct CellEntries<'a> {
+    rest: &'a [u8],
+    prev: Option<u32>,
 }
+
+impl Iterator for CellEntries<'_> {
+    type Item = Entry;
+    #[inline]
+    fn next(&mut self) -> Option<Entry> {
+        if self.rest.is_empty() {
+            return None;
+        }
+        match decode_entry(self.rest, self.prev) {
+            Ok((e, used)) => {
+                self.rest = self.rest.get(used..).unwrap_or(&[]);
+                self.prev = Some(e.mtr);
+                Some(e)
+            }
+            // Impossible after validation; stop rather than panic.
+            Err(_) => {
+                self.rest = &[];
+                None
+            }
+        }
+    }
+    #[inline]
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        (usize::from(!self.rest.is_empty()), Some(self.rest.len()))
+    }
+}
+
+impl core::iter::FusedIterator for CellEntries<'_> {}
 
 /// One MTR-table record, decoded.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -226,9 +254,6 @@ impl<'a> MtrFile<'a> {
         let entry_count = h.entry_count.get();
         let vertex_count = h.vertex_count.get();
         let overlap_count = h.overlap_count.get();
-        if flags & FLAG_WIDE_IDS == 0 && mtr_count > 65536 {
-            return err(Check::HeaderValue, "header.mtr_count (narrow ids)", 68);
-        }
 
         // Section table.
         if h.section_count.get() != kind::COUNT {
@@ -242,11 +267,6 @@ impl<'a> MtrFile<'a> {
         let n = us(cells);
         let nblocks = n.div_ceil(1usize << block_shift);
         let dw = if flags & FLAG_WIDE_DELTAS != 0 { 2 } else { 1 };
-        let ew = if flags & FLAG_WIDE_IDS != 0 {
-            ENTRY_LEN_WIDE
-        } else {
-            ENTRY_LEN_NARROW
-        };
         let mut sections = [(0u32, 0u32); kind::COUNT as usize];
         let mut expected_off = match align4(HEADER_LEN + table_len) {
             Some(v) => v,
@@ -275,12 +295,12 @@ impl<'a> MtrFile<'a> {
                     mul(add(nblocks, 1, "block count", at)?, 4, "block offsets", at)?
                 }
                 kind::CELL_DELTAS => mul(n, dw, "cell deltas", at)?,
-                kind::ENTRIES => mul(us(entry_count), ew, "entries", at)?,
+                kind::ENTRIES => len, // checked against the block offsets
                 kind::MTRS => mul(us(mtr_count), MTR_RECORD_LEN, "mtr table", at)?,
                 kind::VERTICES => mul(us(vertex_count), 8, "vertices", at)?,
                 kind::CUM_LENGTHS => mul(us(vertex_count), 4, "cumulative lengths", at)?,
                 kind::OVERLAPS => mul(us(overlap_count), 4, "overlaps", at)?,
-                _ => len, // NAME: any length
+                _ => len, // NAME: any length (kind is 1..=9 here)
             };
             if len != want {
                 return err(Check::SectionLength, kind::name(k), at + 8);
@@ -387,18 +407,19 @@ impl<'a> MtrFile<'a> {
         let blocks_at = self.sec_off(kind::BLOCK_OFFSETS);
         let deltas_at = self.sec_off(kind::CELL_DELTAS);
         let entries_at = self.sec_off(kind::ENTRIES);
-        let ew = self.entry_len();
+        let dl = self.delta_len();
         if self.blocks.first().map(|v| v.get()) != Some(0) {
             return err(Check::Order, "block offsets[0] != 0", blocks_at);
         }
-        if self.blocks.last().map(|v| v.get()) != Some(self.entry_count) {
+        if self.blocks.last().map(|v| us(v.get())) != Some(self.entries.len()) {
             return err(
-                Check::Order,
-                "block offsets[last] != entry_count",
+                Check::SectionLength,
+                "block offsets[last] != entries section length",
                 blocks_at + self.blocks.len().saturating_sub(1) * 4,
             );
         }
         let mut cell = 0usize;
+        let mut total = 0u32;
         for (bi, pair) in self.blocks.windows(2).enumerate() {
             let (base, next) = match pair {
                 [a, b] => (a.get(), b.get()),
@@ -416,67 +437,65 @@ impl<'a> MtrFile<'a> {
             let mut first = true;
             while cell < end_cell {
                 let d = self.delta(cell);
+                let d_at = deltas_at + cell * dl;
                 if first && d != 0 {
                     return err(
                         Check::Order,
                         "cell delta of a block's first cell != 0",
-                        deltas_at + cell * self.delta_len(),
+                        d_at,
                     );
                 }
                 if d < prev_delta {
-                    return err(
-                        Check::Order,
-                        "cell deltas (monotone)",
-                        deltas_at + cell * self.delta_len(),
-                    );
+                    return err(Check::Order, "cell deltas (monotone)", d_at);
                 }
                 let start = match base.checked_add(d) {
                     Some(s) if s <= next => s,
-                    _ => {
-                        return err(
-                            Check::IndexRange,
-                            "cell delta beyond block end",
-                            deltas_at + cell * self.delta_len(),
-                        );
-                    }
+                    _ => return err(Check::IndexRange, "cell delta beyond block end", d_at),
                 };
                 first = false;
                 prev_delta = d;
-                // End of this cell's entries.
                 let end = if cell + 1 == end_cell {
                     next
                 } else {
                     match base.checked_add(self.delta(cell + 1)) {
-                        Some(e) if e <= next => e,
+                        Some(e) if e <= next => e.max(start),
                         _ => next, // reported when the next cell is checked
                     }
                 };
                 if end > start {
                     if self.is_blocked(u32::try_from(cell).unwrap_or(u32::MAX)) {
-                        return err(
-                            Check::Consistency,
-                            "blocked cell has entries",
-                            deltas_at + cell * self.delta_len(),
-                        );
+                        return err(Check::Consistency, "blocked cell has entries", d_at);
                     }
-                    let mut prev_mtr: Option<u32> = None;
-                    for i in start..end {
-                        let at = entries_at + us(i) * ew;
-                        let e = self.entry(i);
+                    let mut rest = self.entries.get(us(start)..us(end)).unwrap_or(&[]);
+                    let mut at = entries_at + us(start);
+                    let mut prev: Option<u32> = None;
+                    while !rest.is_empty() {
+                        let (e, used) = match decode_entry(rest, prev) {
+                            Ok(x) => x,
+                            Err(EntryFault::Truncated) => {
+                                return err(Check::Truncated, "entry (crosses the cell end)", at);
+                            }
+                            Err(EntryFault::Id) => {
+                                return err(Check::IndexRange, "entry.mtr (varint)", at);
+                            }
+                            Err(EntryFault::NonCanonical) => {
+                                return err(
+                                    Check::Order,
+                                    "entry interval (non-canonical tag or s > t)",
+                                    at,
+                                );
+                            }
+                        };
                         if e.mtr >= self.mtr_count {
                             return err(Check::IndexRange, "entry.mtr", at);
                         }
-                        if prev_mtr.is_some_and(|p| e.mtr <= p) {
-                            return err(
-                                Check::Order,
-                                "entry.mtr (strictly increasing in a cell)",
-                                at,
-                            );
-                        }
-                        if e.s > e.t {
-                            return err(Check::Order, "entry s <= t", at);
-                        }
-                        prev_mtr = Some(e.mtr);
+                        rest = rest.get(used..).unwrap_or(&[]);
+                        at += used;
+                        prev = Some(e.mtr);
+                        total = match total.checked_add(1) {
+                            Some(t) => t,
+                            None => return err(Check::Overflow, "entry count", at),
+                        };
                     }
                 }
                 cell += 1;
@@ -487,6 +506,13 @@ impl<'a> MtrFile<'a> {
                 Check::SectionLength,
                 "block offsets (cell coverage)",
                 blocks_at,
+            );
+        }
+        if total != self.entry_count {
+            return err(
+                Check::SectionLength,
+                "header.entry_count != decoded entries",
+                72,
             );
         }
         Ok(())
@@ -703,14 +729,6 @@ impl<'a> MtrFile<'a> {
     pub fn sections(&self) -> [(u32, u32); kind::COUNT as usize] {
         self.sections
     }
-    /// Size of one entry. [Unit: bytes]
-    pub fn entry_len(&self) -> usize {
-        if self.flags & FLAG_WIDE_IDS != 0 {
-            ENTRY_LEN_WIDE
-        } else {
-            ENTRY_LEN_NARROW
-        }
-    }
     fn delta_len(&self) -> usize {
         if self.flags & FLAG_WIDE_DELTAS != 0 {
             2
@@ -743,7 +761,8 @@ impl<'a> MtrFile<'a> {
         }
     }
 
-    /// Entry index range `start..end` of a cell; `0..0` when out of range.
+    /// Byte range `start..end` of a cell's entry stream in the entries
+    /// section; `0..0` when out of range.
     #[inline]
     pub fn cell_range(&self, cell: u32) -> (u32, u32) {
         if cell >= self.cells {
@@ -762,23 +781,14 @@ impl<'a> MtrFile<'a> {
         (start, end.max(start))
     }
 
-    /// Entry `i`; a zero entry when out of range.
+    /// The entries of a cell, in increasing MTR id; empty when out of
+    /// range (or blocked).
     #[inline]
-    pub fn entry(&self, i: u32) -> Entry {
-        let ew = self.entry_len();
-        let off = us(i).saturating_mul(ew);
-        match self.entries.get(off..off.saturating_add(ew)) {
-            Some(&[a, b, c, d, e, f]) => Entry {
-                mtr: u32::from(u16::from_le_bytes([a, b])),
-                s: u16::from_le_bytes([c, d]),
-                t: u16::from_le_bytes([e, f]),
-            },
-            Some(&[a, b, c, d, e, f, g, h]) => Entry {
-                mtr: u32::from_le_bytes([a, b, c, d]),
-                s: u16::from_le_bytes([e, f]),
-                t: u16::from_le_bytes([g, h]),
-            },
-            _ => Entry { mtr: 0, s: 0, t: 0 },
+    pub fn cell_entries(&self, cell: u32) -> CellEntries<'a> {
+        let (a, b) = self.cell_range(cell);
+        CellEntries {
+            rest: self.entries.get(us(a)..us(b)).unwrap_or(&[]),
+            prev: None,
         }
     }
 

@@ -5,8 +5,7 @@
 //! Choices it makes (all recorded in the header so readers need not know
 //! them): the offset block size `B ∈ {8, 16, 32, 64, 128}` and the cell
 //! delta width (`u8` or `u16`) giving the smallest index, ties to the
-//! smaller `B`; 6-byte entries (`u16` ids) unless there are more than 65536
-//! MTRs. The result is re-parsed with [`crate::MtrFile::parse`] before it is
+//! smaller `B`; entries in their shortest canonical encoding. The result is re-parsed with [`crate::MtrFile::parse`] before it is
 //! returned, so the writer never emits a file the reader rejects.
 #![allow(clippy::arithmetic_side_effects, clippy::indexing_slicing)]
 
@@ -109,6 +108,39 @@ impl fmt::Display for WriteError {
 
 impl core::error::Error for WriteError {}
 
+/// Appends one entry in canonical form (FORMAT.md §5.4).
+fn encode_entry(out: &mut Vec<u8>, prev: Option<u32>, id: u32, s: u16, t: u16) {
+    let base = prev.map_or(0, |p| p + 1);
+    let delta = id - base;
+    let tag = match (s == 0, t == u16::MAX) {
+        (true, true) => TAG_FULL,
+        (true, false) => TAG_TO_T,
+        (false, true) => TAG_FROM_S,
+        (false, false) => TAG_BOTH,
+    };
+    if delta < u32::from(DELTA_ESCAPE) {
+        out.push(tag << 6 | delta as u8);
+    } else {
+        out.push(tag << 6 | DELTA_ESCAPE);
+        let mut v = delta - u32::from(DELTA_ESCAPE);
+        loop {
+            let b = (v & 0x7F) as u8;
+            v >>= 7;
+            if v == 0 {
+                out.push(b);
+                break;
+            }
+            out.push(b | 0x80);
+        }
+    }
+    if tag == TAG_FROM_S || tag == TAG_BOTH {
+        out.extend_from_slice(&s.to_le_bytes());
+    }
+    if tag == TAG_TO_T || tag == TAG_BOTH {
+        out.extend_from_slice(&t.to_le_bytes());
+    }
+}
+
 fn u32_of(x: usize) -> Result<u32, WriteError> {
     u32::try_from(x).map_err(|_| WriteError::TooLarge)
 }
@@ -132,7 +164,6 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
     }
     let m = input.mtrs.len();
     let mtr_count = u32_of(m)?;
-    let wide_ids = m > 65536;
 
     // Per-cell entry lists by counting sort: MTRs in id order, so each
     // cell's list is ordered by id.
@@ -173,6 +204,19 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
         }
     }
 
+    // Per-cell entry streams (FORMAT.md §5.4) and their byte offsets.
+    let mut stream: Vec<u8> = Vec::with_capacity(entries.len() * 3);
+    let mut boff = vec![0u32; n + 1];
+    for c in 0..n {
+        let mut prev: Option<u32> = None;
+        for &(id, s, t) in &entries[count[c] as usize..count[c + 1] as usize] {
+            encode_entry(&mut stream, prev, id, s, t);
+            prev = Some(id);
+        }
+        boff[c + 1] = u32_of(stream.len())?;
+    }
+    let count = boff;
+
     // Offset index: smallest of the block sizes / delta widths that fit.
     let mut best: Option<(usize, u32, bool)> = None; // (size, shift, wide)
     for shift in 3u32..=7 {
@@ -206,7 +250,7 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
     for blk in 0..nblocks {
         blocks.push(count[blk * b]);
     }
-    blocks.push(entry_count);
+    blocks.push(count[n]);
 
     // Occupancy.
     let mut occ = vec![0u8; n.div_ceil(8)];
@@ -262,16 +306,6 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
         ostart = ostart.checked_add(oc).ok_or(WriteError::TooLarge)?;
     }
 
-    let mut ent: Vec<u8> = Vec::with_capacity(entries.len() * if wide_ids { 8 } else { 6 });
-    for &(id, s, t) in &entries {
-        if wide_ids {
-            ent.extend_from_slice(&id.to_le_bytes());
-        } else {
-            ent.extend_from_slice(&(id as u16).to_le_bytes());
-        }
-        ent.extend_from_slice(&s.to_le_bytes());
-        ent.extend_from_slice(&t.to_le_bytes());
-    }
     let mut blk: Vec<u8> = Vec::with_capacity(blocks.len() * 4);
     for v in &blocks {
         blk.extend_from_slice(&v.to_le_bytes());
@@ -290,7 +324,7 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
         &occ,
         &blk,
         &dl,
-        &ent,
+        &stream,
         &recs,
         &verts,
         &cums,
@@ -310,8 +344,7 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
         out.push(0);
     }
     let file_len = u32_of(out.len())?;
-    let flags =
-        if wide_ids { FLAG_WIDE_IDS } else { 0 } | if wide_deltas { FLAG_WIDE_DELTAS } else { 0 };
+    let flags = if wide_deltas { FLAG_WIDE_DELTAS } else { 0 };
     let mut hd: Vec<u8> = Vec::with_capacity(HEADER_LEN);
     hd.extend_from_slice(&MAGIC);
     for v in [
@@ -346,4 +379,97 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
     out[16..20].copy_from_slice(&crc.to_le_bytes());
     crate::MtrFile::parse(&out).map_err(WriteError::Invalid)?;
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn entry_codec_round_trip() {
+        let ids = [
+            0u32,
+            1,
+            2,
+            62,
+            63,
+            64,
+            126,
+            127,
+            200,
+            16_383,
+            16_500,
+            70_000,
+            2_000_000,
+            u32::MAX - 1,
+        ];
+        let ends = [
+            (0u16, 65535u16),
+            (0, 0),
+            (0, 100),
+            (1, 65535),
+            (5, 5),
+            (7, 9000),
+            (65534, 65534),
+        ];
+        for w in ids.windows(2) {
+            for &(s, t) in &ends {
+                for prev in [None, Some(w[0])] {
+                    let id = w[1];
+                    let mut out = Vec::new();
+                    encode_entry(&mut out, prev, id, s, t);
+                    let (e, used) = decode_entry(&out, prev).unwrap();
+                    assert_eq!(
+                        (e.mtr, e.s, e.t, used),
+                        (id, s, t, out.len()),
+                        "prev {prev:?} id {id}"
+                    );
+                    // Every strict prefix is truncated.
+                    for k in 0..out.len() {
+                        assert!(decode_entry(&out[..k], prev).is_err());
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn non_canonical_entries_are_rejected() {
+        // [s, t] tag with s = 0.
+        assert_eq!(
+            decode_entry(&[0xC0, 0, 0, 5, 0], None),
+            Err(EntryFault::NonCanonical)
+        );
+        // [0, t] tag with t = 1.
+        assert_eq!(
+            decode_entry(&[0x40, 0xFF, 0xFF], None),
+            Err(EntryFault::NonCanonical)
+        );
+        // s > t.
+        assert_eq!(
+            decode_entry(&[0xC0, 9, 0, 5, 0], None),
+            Err(EntryFault::NonCanonical)
+        );
+        // Overlong varint (trailing zero group).
+        assert_eq!(decode_entry(&[0x3F, 0x81, 0x00], None), Err(EntryFault::Id));
+        // Varint longer than 5 bytes.
+        assert_eq!(
+            decode_entry(&[0x3F, 0x80, 0x80, 0x80, 0x80, 0x80, 0x01], None),
+            Err(EntryFault::Id)
+        );
+        // Id overflow.
+        assert_eq!(decode_entry(&[0x00], Some(u32::MAX)), Err(EntryFault::Id));
+        // Full entry is one byte.
+        assert_eq!(
+            decode_entry(&[0x05], Some(3)),
+            Ok((
+                RawEntry {
+                    mtr: 9,
+                    s: 0,
+                    t: 65535
+                },
+                1
+            ))
+        );
+    }
 }

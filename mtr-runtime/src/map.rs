@@ -18,7 +18,7 @@
     clippy::unwrap_used
 )]
 
-use mtr_format::{LoadError, MtrFile, dequantize};
+use mtr_format::{CellEntries, LoadError, MtrFile, dequantize};
 use zerocopy::little_endian::F32;
 
 /// One interval entry of a cell: the cell's centre sees the part `[s, t]`
@@ -33,37 +33,29 @@ pub struct Entry {
     pub t: f32,
 }
 
-/// Iterator over a cell's entries, in increasing MTR id.
+/// Iterator over a cell's entries, in increasing MTR id (decodes the
+/// cell's entry stream as it goes; O(1) per entry).
 #[derive(Clone, Debug)]
 pub struct Entries<'a> {
-    file: Option<MtrFile<'a>>,
-    next: u32,
-    end: u32,
+    inner: CellEntries<'a>,
 }
 
 impl Iterator for Entries<'_> {
     type Item = Entry;
     #[inline]
     fn next(&mut self) -> Option<Entry> {
-        if self.next >= self.end {
-            return None;
-        }
-        let f = self.file.as_ref()?;
-        let e = f.entry(self.next);
-        self.next = self.next.saturating_add(1);
-        Some(Entry {
+        self.inner.next().map(|e| Entry {
             mtr: e.mtr,
             s: dequantize(e.s),
             t: dequantize(e.t),
         })
     }
+    #[inline]
     fn size_hint(&self) -> (usize, Option<usize>) {
-        let n = self.end.saturating_sub(self.next) as usize;
-        (n, Some(n))
+        self.inner.size_hint()
     }
 }
 
-impl ExactSizeIterator for Entries<'_> {}
 impl core::iter::FusedIterator for Entries<'_> {}
 
 /// A validated `.mtr` map borrowed from its bytes. Cheap to copy.
@@ -175,11 +167,8 @@ impl<'a> MtrMap<'a> {
     /// or blocked.
     #[inline]
     pub fn entries(&self, cell: u32) -> Entries<'a> {
-        let (next, end) = self.file.cell_range(cell);
         Entries {
-            file: Some(self.file),
-            next,
-            end,
+            inner: self.file.cell_entries(cell),
         }
     }
 

@@ -187,7 +187,7 @@ pub fn inspect_text(bytes: &[u8]) -> Result<String, MtrFileError> {
     let n = u64::from(f.cell_count());
     let free = (0..f.cell_count()).filter(|&i| m.is_free(i)).count() as u64;
     let covered = (0..f.cell_count())
-        .filter(|&i| m.entries(i).len() > 0)
+        .filter(|&i| m.entries(i).next().is_some())
         .count() as u64;
     let o = m.origin();
     let _ = writeln!(
@@ -201,13 +201,8 @@ pub fn inspect_text(bytes: &[u8]) -> Result<String, MtrFileError> {
     let _ = writeln!(s, "params hash: {:016x}", m.params_hash());
     let _ = writeln!(
         s,
-        "flags: {:#x}{}{}",
+        "flags: {:#x}{}",
         f.flags(),
-        if f.flags() & mtr_format::layout::FLAG_WIDE_IDS != 0 {
-            " wide-ids"
-        } else {
-            ""
-        },
         if f.flags() & mtr_format::layout::FLAG_WIDE_DELTAS != 0 {
             " wide-deltas"
         } else {

@@ -5,8 +5,14 @@ use std::path::PathBuf;
 use std::process::Command;
 
 fn mtrc(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mtrc")).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+    let out = Command::new(env!("CARGO_BIN_EXE_mtrc"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 fn png_size(p: &std::path::Path) -> (u32, u32) {
@@ -19,7 +25,8 @@ fn png_size(p: &std::path::Path) -> (u32, u32) {
 fn mtr_files_and_maps_render_every_layer_they_hold() {
     let dir = std::env::temp_dir().join(format!("mtrc-cli-render-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let map_path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../maps/external/random-32-32-20.map");
+    let map_path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../maps/external/random-32-32-20.map");
     let map = mtrc::read::read_map(&map_path, &Default::default()).unwrap();
     let compiled = mtrc::compile::compile(&map, &Default::default()).unwrap();
     assert!(!compiled.mtrs.is_empty());
@@ -38,14 +45,30 @@ fn mtr_files_and_maps_render_every_layer_they_hold() {
     let (code, err) = mtrc(&["render", m, "--layer", "ma", "-o", out.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("needs a medial-axis graph"), "{err}");
-    let (code, err) = mtrc(&["render", m, "--layer", "mtr", "--mtr", "99999", "-o", out.to_str().unwrap()]);
+    let (code, err) = mtrc(&[
+        "render",
+        m,
+        "--layer",
+        "mtr",
+        "--mtr",
+        "99999",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("expected an MTR id below"), "{err}");
     assert!(!out.exists());
     // A map file compiles in memory for ma / mtr / overview.
     for layer in ["ma", "mtr", "overview"] {
         let out = dir.join(format!("map-{layer}.svg"));
-        let (code, err) = mtrc(&["render", map_path.to_str().unwrap(), "--layer", layer, "-o", out.to_str().unwrap()]);
+        let (code, err) = mtrc(&[
+            "render",
+            map_path.to_str().unwrap(),
+            "--layer",
+            layer,
+            "-o",
+            out.to_str().unwrap(),
+        ]);
         assert_eq!(code, 0, "{layer}: {err}");
         assert!(std::fs::read_to_string(&out).unwrap().contains("</svg>"));
     }

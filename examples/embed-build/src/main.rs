@@ -30,7 +30,7 @@ fn main() {
     let (w, h) = (map.width(), map.height());
     let centre = map.cell_center((h / 2) * w + w / 2);
     let cell = (0..w * h)
-        .filter(|&c| map.is_free(c) && map.entries(c).len() > 0)
+        .filter(|&c| map.is_free(c) && map.entries(c).next().is_some())
         .min_by(|&a, &b| {
             let d = |c: u32| {
                 let p = map.cell_center(c);
