@@ -2,7 +2,7 @@
 //! axis of any map file `mtrc::read` reads.
 //!
 //! ```text
-//! cargo run --release -p mtrc --example ma_debug -- [--lambda L] [--runs N] [--scale S] [--png OUT.png] MAP...
+//! cargo run --release -p mtrc --example ma_debug -- [--lambda L] [--spur FACTOR,TAPER] [--runs N] [--scale S] [--png OUT.png] MAP...
 //! ```
 //! For each map it prints cells, free cells, graph size and the median
 //! time of `distance_transform` and `medial_axis` over N runs; with `--png`
@@ -114,10 +114,19 @@ fn main() -> Result<(), String> {
     let mut args = std::env::args().skip(1);
     let (mut lambda, mut runs, mut scale, mut png_out, mut maps) =
         (1.0f64, 1usize, 1u32, None, Vec::new());
+    let mut spur: Option<(f64, f64)> = None;
     while let Some(a) = args.next() {
         let mut val = |name: &str| args.next().ok_or(format!("{name} needs a value"));
         match a.as_str() {
             "--lambda" => lambda = val("--lambda")?.parse().map_err(|_| "bad --lambda")?,
+            "--spur" => {
+                let v = val("--spur")?;
+                let (f, t) = v.split_once(',').ok_or("--spur wants FACTOR,TAPER")?;
+                spur = Some((
+                    f.parse().map_err(|_| "bad --spur factor")?,
+                    t.parse().map_err(|_| "bad --spur taper")?,
+                ));
+            }
             "--runs" => runs = val("--runs")?.parse().map_err(|_| "bad --runs")?,
             "--scale" => scale = val("--scale")?.parse().map_err(|_| "bad --scale")?,
             "--png" => png_out = Some(val("--png")?),
@@ -126,7 +135,7 @@ fn main() -> Result<(), String> {
     }
     if maps.is_empty() {
         return Err(
-            "usage: ma_debug [--lambda L] [--runs N] [--scale S] [--png OUT.png] MAP...".into(),
+            "usage: ma_debug [--lambda L] [--spur FACTOR,TAPER] [--runs N] [--scale S] [--png OUT.png] MAP...".into(),
         );
     }
     println!("map\tcells\tfree\tnodes\tedges\tignored\tedt_ms\tma_ms\tma_cpu_ms");
@@ -135,7 +144,11 @@ fn main() -> Result<(), String> {
         if scale > 1 {
             g = scale_grid(&g, scale);
         }
-        let params = MaParams::from_lambda(lambda);
+        let mut params = MaParams::from_lambda(lambda);
+        if let Some((f, t)) = spur {
+            params.spur_factor = f;
+            params.spur_taper = t;
+        }
         let (mut t_edt, mut t_ma, mut c_ma) = (Vec::new(), Vec::new(), Vec::new());
         let mut last = None;
         for _ in 0..runs.max(1) {

@@ -348,7 +348,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
     let (skel, ridge, work_df) = loop {
         let ignored = |i: usize| grid.blocked[i] && ignore_comp[comp[i] as usize];
         let any_ignored = ignore_comp.iter().any(|&b| b);
-        let work_grid;
+        let mut work_grid = None;
         let work_df_owned;
         let work_df: &DistanceField = if any_ignored {
             let mut g = grid.clone();
@@ -357,14 +357,15 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
                     *b = false;
                 }
             }
-            work_grid = g;
-            work_df_owned = distance_transform(&work_grid);
+            work_df_owned = distance_transform(&g);
+            work_grid = Some(g);
             &work_df_owned
         } else {
             df
         };
         let free = |i: usize| !grid.blocked[i];
-        let ridge = lambda_ridge(dims, work_df, lambda_c, &grid.blocked);
+        let walls: &[bool] = work_grid.as_ref().map_or(&grid.blocked, |g| &g.blocked);
+        let ridge = lambda_ridge(dims, work_df, lambda_c, &grid.blocked, walls);
         // Thinning keys: ignored obstacle cells first, then by clearance.
         let key: Vec<u64> = (0..n)
             .map(|i| {
@@ -526,13 +527,35 @@ fn obstacle_components(grid: &Grid, d: Dims) -> (Vec<u32>, Vec<ObstacleBox>) {
 }
 
 /// Step 2: λ-medial ridge cells (see the module docs).
-fn lambda_ridge(d: Dims, df: &DistanceField, lambda_c: f64, blocked: &[bool]) -> Vec<bool> {
+///
+/// The feature transform gives one nearest obstacle cell per cell, so in a
+/// corridor one cell wide (no free pair across it) the pair test never
+/// fires. There the cell's nearest obstacle points are its blocked
+/// 4-neighbours (all at distance 1), so a cell at distance 1 with blocked
+/// cells on two opposite sides (walls 2 apart) is a ridge cell when
+/// 2 ≥ 2λ — the λ-medial axis rule with the cell's whole projection set.
+/// `blocked`: the real obstacles (ridge cells are free); `walls`: the
+/// obstacles the distance field was computed for (ignored ones left out).
+fn lambda_ridge(
+    d: Dims,
+    df: &DistanceField,
+    lambda_c: f64,
+    blocked: &[bool],
+    walls: &[bool],
+) -> Vec<bool> {
     let n = d.w * d.h;
     let mut ridge = vec![false; n];
     let min_sep2 = 4.0 * lambda_c * lambda_c;
+    let wall = |j: Option<usize>| j.is_none_or(|j| walls[j]);
     for i in 0..n {
         if blocked[i] {
             continue;
+        }
+        if df.dist2[i] == 1.0
+            && 4.0 >= min_sep2
+            && ((wall(d.nb(i, 0)) && wall(d.nb(i, 4))) || (wall(d.nb(i, 2)) && wall(d.nb(i, 6))))
+        {
+            ridge[i] = true;
         }
         let (pc, pr) = ((i % d.w) as i64, (i / d.w) as i64);
         let fp = df.feature[i];
@@ -565,8 +588,8 @@ fn lambda_ridge(d: Dims, df: &DistanceField, lambda_c: f64, blocked: &[bool]) ->
     ridge
 }
 
-/// Distance-ordered homotopic thinning of `fg` (8-connected foreground,
-/// 4-connected background, outside = background): removes simple cells in
+/// Distance-ordered homotopic thinning of `fg` (4-connected foreground,
+/// 8-connected background, outside = background): removes simple cells in
 /// increasing `(key, index)` order, never an `anchor` cell, and never an end
 /// cell (one neighbour) when `keep_ends`. On return no removable cell is left.
 fn thin(
@@ -1365,6 +1388,111 @@ pub(crate) mod tests {
         };
         let ma = run(&g, &keep_all);
         assert_eq!(cycle_rank(&ma.graph), 2);
+    }
+
+    #[test]
+    fn narrow_dead_end_corridors_keep_their_axis() {
+        // A room (rows 1..=10) with four one-cell-wide dead-end corridors of
+        // length 12 going up from its top wall, and one 2 wide.
+        let mut g = Grid::new_free(40, 26, 1.0, [0.0, 0.0]);
+        g.blocked.iter_mut().for_each(|b| *b = true);
+        for r in 13..25 {
+            for c in 1..39 {
+                let i = g.index(c, r);
+                g.blocked[i] = false;
+            }
+        }
+        let corridors: [(u32, u32); 5] = [(5, 5), (12, 12), (20, 20), (28, 28), (33, 34)];
+        for &(c0, c1) in &corridors {
+            for r in 1..13 {
+                for c in c0..=c1 {
+                    let i = g.index(c, r);
+                    g.blocked[i] = false;
+                }
+            }
+        }
+        let ma = run(&g, &MaParams::default());
+        assert_eq!(cycle_rank(&ma.graph), 0);
+        for &(c0, c1) in &corridors {
+            // The skeleton reaches the corridor's last three rows.
+            let reached = (1..4).any(|r| (c0..=c1).any(|c| ma.skeleton[g.index(c, r)]));
+            assert!(reached, "corridor at column {c0} lost its axis");
+        }
+        // Every corridor end is an end node.
+        let ends = ma
+            .graph
+            .nodes
+            .iter()
+            .filter(|n| n.kind == NodeKind::End)
+            .count();
+        assert!(ends >= corridors.len());
+    }
+
+    #[test]
+    fn no_short_spur_survives() {
+        // Rooms with bumpy walls: every End–junction edge left must fail
+        // both spur rules (the clearance here is the plain distance field,
+        // as no obstacle is small enough to be ignored with these grids).
+        let mut rng = Rng::new(21);
+        for _case in 0..20 {
+            let mut g = room(70, 50);
+            for _ in 0..30 {
+                // Bumps on the walls and pillars of 3×3 or more.
+                let c = 1 + rng.below(66) as u32;
+                let r = 1 + rng.below(46) as u32;
+                let s = 2 + rng.below(3) as u32;
+                block(&mut g, c, r, (c + s).min(68), (r + s).min(48));
+            }
+            let p = MaParams::default();
+            let df = distance_transform(&g);
+            let ma = medial_axis(&g, &df, &p);
+            check_invariants(&g, &ma);
+            if ma.ignored_obstacles > 0 {
+                continue;
+            }
+            let gr = &ma.graph;
+            let mut deg = vec![0u32; gr.nodes.len()];
+            for e in &gr.edges {
+                deg[e.a as usize] += 1;
+                deg[e.b as usize] += 1;
+            }
+            for e in &gr.edges {
+                for (j, end) in [(e.a, e.b), (e.b, e.a)] {
+                    if deg[j as usize] >= 3
+                        && deg[end as usize] == 1
+                        && gr.nodes[end as usize].kind == NodeKind::End
+                    {
+                        let rj = df.dist(ma.node_cells[j as usize] as usize);
+                        let re = df.dist(ma.node_cells[end as usize] as usize);
+                        assert!(e.length >= p.spur_factor * rj + re, "short spur left");
+                        assert!(e.length >= p.spur_taper * (rj - re), "tapering spur left");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn finer_grid_same_topology() {
+        // The same room and pillars at cell size 1 and 0.5 (λ in world units).
+        let mut g = room(60, 40);
+        block(&mut g, 10, 10, 17, 17);
+        block(&mut g, 35, 20, 44, 30);
+        let mut f = Grid::new_free(120, 80, 0.5, [0.0, 0.0]);
+        for r in 0..80 {
+            for c in 0..120 {
+                let i = f.index(c, r);
+                f.blocked[i] = g.blocked[g.index(c / 2, r / 2)];
+            }
+        }
+        let a = run(&g, &MaParams::default());
+        let b = run(&f, &MaParams::default());
+        assert_eq!(cycle_rank(&a.graph), 2);
+        assert_eq!(cycle_rank(&b.graph), 2);
+        // Total length of the axis agrees within 15 %.
+        let len = |m: &MedialAxis| m.graph.edges.iter().map(|e| e.length).sum::<f64>();
+        let (la, lb) = (len(&a), len(&b));
+        assert!((la - lb).abs() < 0.15 * la, "{la} vs {lb}");
     }
 
     #[test]
