@@ -284,6 +284,11 @@ pub struct Row {
     pub plan_us_median: f64,
     /// 99th percentile of the planning time per step. [Unit: µs]
     pub plan_us_p99: f64,
+    /// Median planning time over the steps where the camera saw at least
+    /// one target (cameras that see nothing just stay, which costs ~0). [Unit: µs]
+    pub plan_us_median_seen: f64,
+    /// Fraction of steps where the camera saw at least one target.
+    pub seen_step_fraction: f64,
     /// Mean camera distance per step. [Unit: world units / step]
     pub distance_per_step: f64,
     /// Camera moves the simulator corrected, over all runs.
@@ -398,8 +403,9 @@ pub fn roadmap_for(
 }
 
 /// What the aggregation keeps of one run: visibility, distance per step,
-/// planning-time histogram, violations, goals reached.
-type RunSummary = (f64, f64, TimeHist, u32, u32);
+/// planning-time histograms (all steps; steps with a target seen),
+/// violations, goals reached.
+type RunSummary = (f64, f64, TimeHist, TimeHist, u32, u32);
 
 /// Runs every scenario `spec.runs` times in parallel and aggregates rows.
 /// `progress(done, total)` is called after each run.
@@ -437,13 +443,20 @@ pub fn run_experiment(
             let sc = &spec.scenarios[s];
             let res = run_one(scenes[sc.env], roadmaps[sc.env].as_ref(), sc, spec, r)?;
             let mut h = TimeHist::default();
-            res.plan_ns.iter().for_each(|&t| h.add(t));
+            let mut hs = TimeHist::default();
+            for (&t, &n) in res.plan_ns.iter().zip(&res.seen_counts) {
+                h.add(t);
+                if n > 0 {
+                    hs.add(t);
+                }
+            }
             let d = done.fetch_add(1, Ordering::Relaxed) + 1;
             progress(d, total);
             Ok((
                 res.visibility,
                 res.distance_per_step,
                 h,
+                hs,
                 res.violations,
                 res.goals_reached,
             ))
@@ -455,10 +468,12 @@ pub fn run_experiment(
         let mut vis = Vec::new();
         let mut dist = Vec::new();
         let mut hist = TimeHist::default();
+        let mut hist_seen = TimeHist::default();
         let mut viol = 0u64;
         let mut goals = 0u64;
         for _ in 0..spec.runs {
-            let (v, d, h, x, g) = it.next().expect("one result per job")?;
+            let (v, d, h, hs, x, g) = it.next().expect("one result per job")?;
+            hist_seen.merge(&hs);
             vis.push(v);
             dist.push(d);
             hist.merge(&h);
@@ -477,6 +492,8 @@ pub fn run_experiment(
             visibility_std: sd,
             plan_us_median: hist.quantile_us(0.5),
             plan_us_p99: hist.quantile_us(0.99),
+            plan_us_median_seen: hist_seen.quantile_us(0.5),
+            seen_step_fraction: hist_seen.len() as f64 / hist.len().max(1) as f64,
             distance_per_step: mean_std(&dist).0,
             violations: viol,
             goals_per_run: goals as f64 / spec.runs.max(1) as f64,

@@ -6,7 +6,7 @@ use crate::experiment::{Row, Sweep};
 use core::fmt::Write as _;
 
 /// The CSV header (the first nine columns are the documented contract).
-pub const CSV_HEADER: &str = "env,camera,targets,speed_ratio,runs,steps,visibility_mean,visibility_std,plan_us_median,plan_us_p99,distance_per_step,violations,goals_per_run";
+pub const CSV_HEADER: &str = "env,camera,targets,speed_ratio,runs,steps,visibility_mean,visibility_std,plan_us_median,plan_us_p99,distance_per_step,violations,goals_per_run,plan_us_median_seen,seen_step_fraction";
 
 fn csv_field(s: &str) -> String {
     if s.contains([',', '"', '\n']) {
@@ -23,7 +23,7 @@ pub fn csv(rows: &[Row]) -> String {
     for r in rows {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{:.4},{:.4},{:.2},{:.2},{:.4},{},{:.2}",
+            "{},{},{},{},{},{},{:.4},{:.4},{:.2},{:.2},{:.4},{},{:.2},{:.2},{:.4}",
             csv_field(&r.env),
             csv_field(&r.camera),
             r.targets,
@@ -36,7 +36,9 @@ pub fn csv(rows: &[Row]) -> String {
             r.plan_us_p99,
             r.distance_per_step,
             r.violations,
-            r.goals_per_run
+            r.goals_per_run,
+            r.plan_us_median_seen,
+            r.seen_step_fraction
         );
     }
     s
@@ -120,6 +122,17 @@ pub fn markdown(title: &str, rows: &[Row], sweep: Sweep) -> String {
         &mut s,
         "Planning time per step (median µs; p99 in brackets)",
         &|r| format!("{} ({})", fmt_us(r.plan_us_median), fmt_us(r.plan_us_p99)),
+    );
+    table(
+        &mut s,
+        "Planning time per step while seeing at least one target (median µs)",
+        &|r| {
+            format!(
+                "{} ({:.0}% of steps)",
+                fmt_us(r.plan_us_median_seen),
+                100.0 * r.seen_step_fraction
+            )
+        },
     );
     table(&mut s, "Camera distance per step (world units)", &|r| {
         format!("{:.3}", r.distance_per_step)

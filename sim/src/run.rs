@@ -39,6 +39,8 @@ pub struct RunResult {
     pub distance_per_step: f64,
     /// Planning time per step. [Unit: ns] [Size: steps]
     pub plan_ns: Vec<u32>,
+    /// Targets the camera was told it sees, per step. [Size: steps]
+    pub seen_counts: Vec<u32>,
     /// Camera moves the simulator had to correct (too fast or into an obstacle).
     pub violations: u32,
     /// Goals the flock reached.
@@ -126,6 +128,7 @@ where
     let mut visible_total = 0u64;
     let mut distance = 0f64;
     let mut plan_ns = Vec::with_capacity(cfg.steps as usize);
+    let mut seen_counts = Vec::with_capacity(cfg.steps as usize);
     let mut violations = 0u32;
     let mut seen: Vec<Seen> = Vec::with_capacity(n as usize);
     let view = cfg.camera.view;
@@ -150,6 +153,7 @@ where
         let t0 = Instant::now();
         let mut next = cam.step(&obs);
         plan_ns.push(t0.elapsed().as_nanos().min(u32::MAX as u128) as u32);
+        seen_counts.push(seen.len() as u32);
         let moved = geom::dist(next.pos, pose.pos);
         let too_fast = !cam.unlimited() && moved > cfg.camera.speed * 1.001 + 1e-4;
         let finite = next.pos[0].is_finite() && next.pos[1].is_finite() && next.heading.is_finite();
@@ -200,6 +204,7 @@ where
         visibility: visible_total as f64 / denom,
         distance_per_step: distance / cfg.steps.max(1) as f64,
         plan_ns,
+        seen_counts,
         violations,
         goals_reached: flock.goals_reached,
     })
