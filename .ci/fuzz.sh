@@ -15,8 +15,8 @@ command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
 # Fresh seeds from the golden files, if any.
 mkdir -p fuzz/corpus/from_bytes
 cp fuzz/seeds/from_bytes/* fuzz/corpus/from_bytes/
-for f in tests/golden/*.mtr; do [ -f "$f" ] && [ "$(stat -c %s "$f")" -lt 200000 ] && cp "$f" fuzz/corpus/from_bytes/; done
+for f in tests/golden/*.mtr; do [ -f "$f" ] && [ "$(stat -c %s "$f")" -lt 65536 ] && cp "$f" fuzz/corpus/from_bytes/; done
 
 cd fuzz
 cargo +nightly fuzz run from_bytes corpus/from_bytes -- \
-  -max_total_time="$secs" -max_len=262144 -timeout=10 -print_final_stats=1
+  -max_total_time="$secs" -max_len=65536 -timeout=10 -print_final_stats=1

@@ -246,3 +246,25 @@ fn roundtrip_external_game_maps() {
         }
     }
 }
+
+/// Small valid files that seed the fuzzer (`.ci/fuzz.sh`): the hand-built
+/// sample and two small external maps from `maps/external/`. Refreshed with
+/// `UPDATE_GOLDEN=1` like the golden files.
+#[test]
+fn fuzz_seeds_are_current() {
+    let update = std::env::var_os("UPDATE_GOLDEN").is_some();
+    let dir = root().join("fuzz/seeds/from_bytes");
+    let sample = mtrc::mtrfile::to_bytes(&mtrc::mtrfile::sample_compiled());
+    compare_or_update(&dir.join("sample.mtr"), &sample, update, "fuzz seed");
+    for name in ["maze-32-32-2.map", "random-32-32-20.map"] {
+        let p = root().join("maps/external").join(name);
+        if !p.is_file() {
+            continue;
+        }
+        let map = read_map(&p, &ReadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+        let c = mtrc::compile::compile(&map, &CompileParams::default()).unwrap_or_else(|e| panic!("{e}"));
+        let bytes = mtrc::mtrfile::to_bytes(&c);
+        check_lookups(&c, &bytes);
+        compare_or_update(&dir.join(name.replace(".map", ".mtr")), &bytes, update, "fuzz seed");
+    }
+}
