@@ -21,7 +21,14 @@ cargo test -q -p mtr-tests --test firmware_expected
 (cd firmware && cargo build --release)
 elf=firmware/target/thumbv7em-none-eabihf/release/mtr-firmware-check
 
-if command -v llvm-size >/dev/null; then llvm-size "$elf"; elif command -v size >/dev/null; then size "$elf" || true; fi
+# Runtime code size: a probe calling every runtime entry point once vs. the
+# same harness without the runtime (both embed the same 448-byte map).
+(cd firmware && cargo build --release --examples -q)
+if command -v llvm-size >/dev/null; then
+  ex=firmware/target/thumbv7em-none-eabihf/release/examples
+  llvm-size "$elf" "$ex/size_runtime" "$ex/size_baseline"
+  llvm-size -A "$ex/size_runtime" "$ex/size_baseline" | grep -E '^(\.text|\.rodata|\.data|\.bss|.*:)'
+fi
 
 timeout 60 qemu-system-arm -cpu cortex-m4 -machine mps2-an386 -nographic \
   -semihosting-config enable=on,target=native -kernel "$elf"
