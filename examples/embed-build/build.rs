@@ -7,7 +7,8 @@ use mtrc::model::CompileParams;
 use std::path::PathBuf;
 
 fn main() {
-    let manifest = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").expect("CARGO_MANIFEST_DIR"));
+    let manifest =
+        PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").expect("CARGO_MANIFEST_DIR"));
     let map = std::env::var_os("MTR_EMBED_MAP")
         .map(PathBuf::from)
         .unwrap_or_else(|| manifest.join("../../maps/bars.geojson"));

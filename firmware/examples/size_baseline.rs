@@ -12,5 +12,7 @@ static MAP: &[u8] = include_bytes!("../../fuzz/seeds/from_bytes/sample.mtr");
 fn main() -> ! {
     let bytes: &[u8] = black_box(MAP);
     black_box(bytes.len());
-    loop {}
+    loop {
+        cortex_m::asm::wfi();
+    }
 }

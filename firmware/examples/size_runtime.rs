@@ -22,7 +22,9 @@ fn main() -> ! {
         if let Some(c) = m.cell_at(p) {
             acc += u32::from(m.is_free(c));
             for e in m.entries(c) {
-                acc = acc.wrapping_add(e.mtr).wrapping_add(e.s.to_bits() ^ e.t.to_bits());
+                acc = acc
+                    .wrapping_add(e.mtr)
+                    .wrapping_add(e.s.to_bits() ^ e.t.to_bits());
             }
             acc ^= m.cell_center(c)[0].to_bits();
         }
@@ -33,5 +35,7 @@ fn main() -> ! {
         acc ^= u32::from(m.line_of_sight(p, q)) ^ m.mtr_count() ^ m.width() ^ m.height();
     }
     black_box(acc);
-    loop {}
+    loop {
+        cortex_m::asm::wfi();
+    }
 }

@@ -11,6 +11,7 @@
 #![no_main]
 
 mod checks;
+#[rustfmt::skip]
 mod expected;
 
 use cortex_m_rt::entry;
@@ -21,7 +22,8 @@ use panic_semihosting as _;
 /// The map, aligned to 4 bytes (not required by the format, but cheap).
 #[repr(C, align(4))]
 struct Aligned<const N: usize>([u8; N]);
-static MAP: &Aligned<{ include_bytes!("../data/map.mtr").len() }> = &Aligned(*include_bytes!("../data/map.mtr"));
+static MAP: &Aligned<{ include_bytes!("../data/map.mtr").len() }> =
+    &Aligned(*include_bytes!("../data/map.mtr"));
 
 #[entry]
 fn main() -> ! {
@@ -34,7 +36,13 @@ fn main() -> ! {
             loop {}
         }
     };
-    hprintln!("loaded {:?}: {} x {} cells, {} mtrs", map.name(), map.width(), map.height(), map.mtr_count());
+    hprintln!(
+        "loaded {:?}: {} x {} cells, {} mtrs",
+        map.name(),
+        map.width(),
+        map.height(),
+        map.mtr_count()
+    );
     let mut failed = 0u32;
     for c in checks::ALL {
         match (c.run)(&map) {

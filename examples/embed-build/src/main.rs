@@ -43,7 +43,13 @@ fn main() {
         return;
     };
     let p = map.cell_center(cell);
-    println!("point ({:.2}, {:.2}) is in cell {} (free: {})", p[0], p[1], cell, map.is_free(cell));
+    println!(
+        "point ({:.2}, {:.2}) is in cell {} (free: {})",
+        p[0],
+        p[1],
+        cell,
+        map.is_free(cell)
+    );
     for e in map.entries(cell) {
         let a = map.path_point(e.mtr, e.s);
         let b = map.path_point(e.mtr, e.t);

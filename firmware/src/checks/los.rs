@@ -6,7 +6,10 @@ use mtr_runtime::MtrMap;
 pub fn run(map: &MtrMap<'_>) -> Result<u32, Failure> {
     for (i, q) in x::LOS.iter().enumerate() {
         if map.line_of_sight(q.a, q.b) != q.visible {
-            return Err(Failure { item: i, what: "line_of_sight" });
+            return Err(Failure {
+                item: i,
+                what: "line_of_sight",
+            });
         }
     }
     Ok(x::LOS.len() as u32)

@@ -20,11 +20,26 @@ pub struct Check {
 
 /// Every check, in the order they run.
 pub const ALL: &[Check] = &[
-    Check { name: "summary", run: lookups::summary },
-    Check { name: "cells and entries", run: lookups::cells },
-    Check { name: "path points", run: lookups::path_points },
-    Check { name: "path params", run: lookups::path_params },
-    Check { name: "line of sight", run: los::run },
+    Check {
+        name: "summary",
+        run: lookups::summary,
+    },
+    Check {
+        name: "cells and entries",
+        run: lookups::cells,
+    },
+    Check {
+        name: "path points",
+        run: lookups::path_points,
+    },
+    Check {
+        name: "path params",
+        run: lookups::path_params,
+    },
+    Check {
+        name: "line of sight",
+        run: los::run,
+    },
 ];
 
 /// FNV-1a 32 over words, for compact entry digests (same on the host).
