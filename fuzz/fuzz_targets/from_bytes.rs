@@ -20,7 +20,7 @@ fn exercise(m: &MtrMap<'_>, data: &[u8]) {
         }
         let c = m.cell_center(cell);
         if cell < n {
-            assert_eq!(m.cell_at(c).is_some(), true);
+            assert_eq!(m.cell_at(c), Some(cell));
         }
     }
     let w = m.width() as f32 * m.cell_size();
