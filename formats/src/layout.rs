@@ -42,28 +42,31 @@ pub const KNOWN_FLAGS: u32 = FLAG_WIDE_DELTAS;
 pub mod kind {
     /// Occupancy bitmap, 1 bit per cell, 1 = blocked.
     pub const OCCUPANCY: u32 = 1;
-    /// Per-block entry offsets, `u32` each.
-    pub const BLOCK_OFFSETS: u32 = 2;
-    /// Per-cell offset deltas inside the block, `u8` or `u16`.
-    pub const CELL_DELTAS: u32 = 3;
-    /// Interval entries `(mtr, s, t)`.
-    pub const ENTRIES: u32 = 4;
+    /// Free-cell rank per 64-cell word of the occupancy, `u32` each.
+    pub const FREE_RANK: u32 = 2;
+    /// Per-block entry byte offsets (blocks of free cells), `u32` each.
+    pub const BLOCK_OFFSETS: u32 = 3;
+    /// Per-free-cell offset deltas inside the block, `u8` or `u16`.
+    pub const CELL_DELTAS: u32 = 4;
+    /// Interval entry streams.
+    pub const ENTRIES: u32 = 5;
     /// MTR table, [`super::MtrRecord`] each.
-    pub const MTRS: u32 = 5;
+    pub const MTRS: u32 = 6;
     /// Supporting-path vertices, `(x, y)` as two `f32`.
-    pub const VERTICES: u32 = 6;
+    pub const VERTICES: u32 = 7;
     /// Cumulative arc length at each vertex, `f32`.
-    pub const CUM_LENGTHS: u32 = 7;
+    pub const CUM_LENGTHS: u32 = 8;
     /// Overlap lists, `u32` MTR ids.
-    pub const OVERLAPS: u32 = 8;
+    pub const OVERLAPS: u32 = 9;
     /// The map name, UTF-8.
-    pub const NAME: u32 = 9;
+    pub const NAME: u32 = 10;
     /// Number of section kinds; every file has each exactly once.
-    pub const COUNT: u32 = 9;
+    pub const COUNT: u32 = 10;
     /// A short name for messages.
     pub const fn name(kind: u32) -> &'static str {
         match kind {
             OCCUPANCY => "occupancy",
+            FREE_RANK => "free rank",
             BLOCK_OFFSETS => "block offsets",
             CELL_DELTAS => "cell deltas",
             ENTRIES => "entries",
@@ -118,10 +121,12 @@ pub struct Header {
     pub vertex_count: U32,
     /// Number of overlap-list items `O` over all MTRs. Offset 80.
     pub overlap_count: U32,
-    /// log2 of cells per offset block `B`, 0..=8. Offset 84.
+    /// log2 of free cells per offset block `B`, 0..=8. Offset 84.
     pub block_shift: U32,
-    /// Zero. Offset 88.
-    pub reserved: [U32; 2],
+    /// Number of free cells `F`. Offset 88.
+    pub free_count: U32,
+    /// Zero. Offset 92.
+    pub reserved: U32,
 }
 
 /// One section-table entry, [`SECTION_ENTRY_LEN`] bytes.

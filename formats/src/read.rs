@@ -7,9 +7,9 @@
 //! length → magic → version → endianness marker → file length → CRC-32 →
 //! flags and reserved fields → header values → section table (count, kinds
 //! in order, canonical offsets, lengths from the counts, zero padding) →
-//! occupancy padding bits → block offsets and cell deltas (monotone CSR) →
-//! every cell's entries (blocked cells empty, ids in range and strictly
-//! increasing, `s ≤ t`) → MTR table (contiguous path and overlap ranges) →
+//! occupancy padding bits and free ranks → block offsets and cell deltas
+//! (monotone CSR over free cells) → every free cell's entry stream
+//! (canonical, ids in range and strictly increasing, `s ≤ t`) → MTR table (contiguous path and overlap ranges) →
 //! paths (finite vertices, cumulative lengths start at 0, non-decreasing,
 //! consistent with the vertex distances and with the MTR length) → overlap
 //! lists (in range, no self, strictly increasing, symmetric) → name UTF-8.
@@ -94,6 +94,8 @@ pub struct MtrFile<'a> {
     vertex_count: u32,
     overlap_count: u32,
     occupancy: &'a [u8],
+    ranks: &'a [U32],
+    free_count: u32,
     blocks: &'a [U32],
     deltas: &'a [u8],
     entries: &'a [u8],
@@ -200,8 +202,8 @@ impl<'a> MtrFile<'a> {
         if flags & !KNOWN_FLAGS != 0 {
             return err(Check::Flags, "header.flags", 24);
         }
-        if h.reserved.iter().any(|r| r.get() != 0) {
-            return err(Check::Flags, "header.reserved", 88);
+        if h.reserved.get() != 0 {
+            return err(Check::Flags, "header.reserved", 92);
         }
         let width = h.width.get();
         let height = h.height.get();
@@ -265,7 +267,12 @@ impl<'a> MtrFile<'a> {
             Err(_) => return err(Check::Truncated, "section table", HEADER_LEN),
         };
         let n = us(cells);
-        let nblocks = n.div_ceil(1usize << block_shift);
+        let free_count = h.free_count.get();
+        if free_count > cells {
+            return err(Check::HeaderValue, "header.free_count", 88);
+        }
+        let nf = us(free_count);
+        let nblocks = nf.div_ceil(1usize << block_shift);
         let dw = if flags & FLAG_WIDE_DELTAS != 0 { 2 } else { 1 };
         let mut sections = [(0u32, 0u32); kind::COUNT as usize];
         let mut expected_off = match align4(HEADER_LEN + table_len) {
@@ -291,10 +298,11 @@ impl<'a> MtrFile<'a> {
             }
             let want = match k {
                 kind::OCCUPANCY => n.div_ceil(8),
+                kind::FREE_RANK => mul(n.div_ceil(64), 4, "free rank", at)?,
                 kind::BLOCK_OFFSETS => {
                     mul(add(nblocks, 1, "block count", at)?, 4, "block offsets", at)?
                 }
-                kind::CELL_DELTAS => mul(n, dw, "cell deltas", at)?,
+                kind::CELL_DELTAS => mul(nf, dw, "cell deltas", at)?,
                 kind::ENTRIES => len, // checked against the block offsets
                 kind::MTRS => mul(us(mtr_count), MTR_RECORD_LEN, "mtr table", at)?,
                 kind::VERTICES => mul(us(vertex_count), 8, "vertices", at)?,
@@ -331,6 +339,7 @@ impl<'a> MtrFile<'a> {
             bytes.get(us(o)..us(o).saturating_add(us(l))).unwrap_or(&[])
         };
         let occupancy = sec(kind::OCCUPANCY);
+        let ranks = <[U32]>::ref_from_bytes(sec(kind::FREE_RANK)).unwrap_or(&[]);
         let blocks = <[U32]>::ref_from_bytes(sec(kind::BLOCK_OFFSETS)).unwrap_or(&[]);
         let deltas = sec(kind::CELL_DELTAS);
         let entries = sec(kind::ENTRIES);
@@ -340,7 +349,7 @@ impl<'a> MtrFile<'a> {
         let overlaps = <[U32]>::ref_from_bytes(sec(kind::OVERLAPS)).unwrap_or(&[]);
         let name = match core::str::from_utf8(sec(kind::NAME)) {
             Ok(s) => s,
-            Err(_) => return err(Check::Utf8, "name", us(sections.get(8).map_or(0, |s| s.0))),
+            Err(_) => return err(Check::Utf8, "name", us(sections.get(9).map_or(0, |s| s.0))),
         };
         let f = MtrFile {
             bytes,
@@ -358,6 +367,8 @@ impl<'a> MtrFile<'a> {
             vertex_count,
             overlap_count,
             occupancy,
+            ranks,
+            free_count,
             blocks,
             deltas,
             entries,
@@ -393,7 +404,64 @@ impl<'a> MtrFile<'a> {
                 return err(Check::Consistency, "occupancy padding bits", at);
             }
         }
+        // Free ranks: ranks[w] = free cells before word w, recomputed.
+        let ranks_at = self.sec_off(kind::FREE_RANK);
+        let mut acc = 0u32;
+        for (w, r) in self.ranks.iter().enumerate() {
+            if r.get() != acc {
+                return err(
+                    Check::Consistency,
+                    "free rank != free cells before the word",
+                    ranks_at + w * 4,
+                );
+            }
+            acc += self.free_word(w).count_ones();
+        }
+        if acc != self.free_count {
+            return err(
+                Check::Consistency,
+                "header.free_count != free cells in the occupancy",
+                88,
+            );
+        }
         Ok(())
+    }
+
+    /// Bit `j` set iff cell `64·w + j` exists and is free.
+    #[inline]
+    fn free_word(&self, w: usize) -> u64 {
+        let start = w.saturating_mul(8);
+        let mut bytes = [0xFFu8; 8];
+        if let Some(src) = self.occupancy.get(start..) {
+            for (d, s) in bytes.iter_mut().zip(src) {
+                *d = *s;
+            }
+        }
+        let mut free = !u64::from_le_bytes(bytes);
+        let first = (w as u64).saturating_mul(64);
+        let n = u64::from(self.cells);
+        if n < first.saturating_add(64) {
+            let valid = n.saturating_sub(first);
+            free &= if valid >= 64 {
+                u64::MAX
+            } else {
+                (1u64 << valid).wrapping_sub(1)
+            };
+        }
+        free
+    }
+
+    /// Rank of a free cell among the free cells (row-major); `None` for a
+    /// blocked or out-of-range cell. O(1).
+    #[inline]
+    pub fn free_rank(&self, cell: u32) -> Option<u32> {
+        if self.is_blocked(cell) {
+            return None;
+        }
+        let w = us(cell >> 6);
+        let base = self.ranks.get(w)?.get();
+        let below = self.free_word(w) & ((1u64 << (cell & 63)).wrapping_sub(1));
+        Some(base.saturating_add(below.count_ones()))
     }
 
     // Arithmetic here is on offsets and counts that the section-length
@@ -402,7 +470,7 @@ impl<'a> MtrFile<'a> {
     // checked_* at every error-offset computation.
     #[allow(clippy::arithmetic_side_effects)]
     fn validate_cells(&self) -> R<()> {
-        let n = us(self.cells);
+        let nf = us(self.free_count);
         let b = 1usize << self.block_shift;
         let blocks_at = self.sec_off(kind::BLOCK_OFFSETS);
         let deltas_at = self.sec_off(kind::CELL_DELTAS);
@@ -418,7 +486,7 @@ impl<'a> MtrFile<'a> {
                 blocks_at + self.blocks.len().saturating_sub(1) * 4,
             );
         }
-        let mut cell = 0usize;
+        let mut k = 0usize; // free rank
         let mut total = 0u32;
         for (bi, pair) in self.blocks.windows(2).enumerate() {
             let (base, next) = match pair {
@@ -432,16 +500,16 @@ impl<'a> MtrFile<'a> {
                     blocks_at + (bi + 1) * 4,
                 );
             }
-            let end_cell = cell.saturating_add(b).min(n);
+            let end_k = k.saturating_add(b).min(nf);
             let mut prev_delta = 0u32;
             let mut first = true;
-            while cell < end_cell {
-                let d = self.delta(cell);
-                let d_at = deltas_at + cell * dl;
+            while k < end_k {
+                let d = self.delta(k);
+                let d_at = deltas_at + k * dl;
                 if first && d != 0 {
                     return err(
                         Check::Order,
-                        "cell delta of a block's first cell != 0",
+                        "cell delta of a block's first free cell != 0",
                         d_at,
                     );
                 }
@@ -454,57 +522,52 @@ impl<'a> MtrFile<'a> {
                 };
                 first = false;
                 prev_delta = d;
-                let end = if cell + 1 == end_cell {
+                let end = if k + 1 == end_k {
                     next
                 } else {
-                    match base.checked_add(self.delta(cell + 1)) {
+                    match base.checked_add(self.delta(k + 1)) {
                         Some(e) if e <= next => e.max(start),
                         _ => next, // reported when the next cell is checked
                     }
                 };
-                if end > start {
-                    if self.is_blocked(u32::try_from(cell).unwrap_or(u32::MAX)) {
-                        return err(Check::Consistency, "blocked cell has entries", d_at);
-                    }
-                    let mut rest = self.entries.get(us(start)..us(end)).unwrap_or(&[]);
-                    let mut at = entries_at + us(start);
-                    let mut prev: Option<u32> = None;
-                    while !rest.is_empty() {
-                        let (e, used) = match decode_entry(rest, prev) {
-                            Ok(x) => x,
-                            Err(EntryFault::Truncated) => {
-                                return err(Check::Truncated, "entry (crosses the cell end)", at);
-                            }
-                            Err(EntryFault::Id) => {
-                                return err(Check::IndexRange, "entry.mtr (varint)", at);
-                            }
-                            Err(EntryFault::NonCanonical) => {
-                                return err(
-                                    Check::Order,
-                                    "entry interval (non-canonical tag or s > t)",
-                                    at,
-                                );
-                            }
-                        };
-                        if e.mtr >= self.mtr_count {
-                            return err(Check::IndexRange, "entry.mtr", at);
+                let mut rest = self.entries.get(us(start)..us(end)).unwrap_or(&[]);
+                let mut at = entries_at + us(start);
+                let mut prev: Option<u32> = None;
+                while !rest.is_empty() {
+                    let (e, used) = match decode_entry(rest, prev) {
+                        Ok(x) => x,
+                        Err(EntryFault::Truncated) => {
+                            return err(Check::Truncated, "entry (crosses the cell end)", at);
                         }
-                        rest = rest.get(used..).unwrap_or(&[]);
-                        at += used;
-                        prev = Some(e.mtr);
-                        total = match total.checked_add(1) {
-                            Some(t) => t,
-                            None => return err(Check::Overflow, "entry count", at),
-                        };
+                        Err(EntryFault::Id) => {
+                            return err(Check::IndexRange, "entry.mtr (varint)", at);
+                        }
+                        Err(EntryFault::NonCanonical) => {
+                            return err(
+                                Check::Order,
+                                "entry interval (non-canonical tag or s > t)",
+                                at,
+                            );
+                        }
+                    };
+                    if e.mtr >= self.mtr_count {
+                        return err(Check::IndexRange, "entry.mtr", at);
                     }
+                    rest = rest.get(used..).unwrap_or(&[]);
+                    at += used;
+                    prev = Some(e.mtr);
+                    total = match total.checked_add(1) {
+                        Some(t) => t,
+                        None => return err(Check::Overflow, "entry count", at),
+                    };
                 }
-                cell += 1;
+                k += 1;
             }
         }
-        if cell != n {
+        if k != nf {
             return err(
                 Check::SectionLength,
-                "block offsets (cell coverage)",
+                "block offsets (free cell coverage)",
                 blocks_at,
             );
         }
@@ -705,6 +768,10 @@ impl<'a> MtrFile<'a> {
     pub fn params_hash(&self) -> u64 {
         self.params_hash
     }
+    /// Number of free cells.
+    pub fn free_count(&self) -> u32 {
+        self.free_count
+    }
     /// Number of MTRs.
     pub fn mtr_count(&self) -> u32 {
         self.mtr_count
@@ -765,14 +832,15 @@ impl<'a> MtrFile<'a> {
     /// section; `0..0` when out of range.
     #[inline]
     pub fn cell_range(&self, cell: u32) -> (u32, u32) {
-        if cell >= self.cells {
+        let Some(k) = self.free_rank(cell) else {
             return (0, 0);
-        }
-        let bi = us(cell >> self.block_shift);
+        };
+        let bi = us(k >> self.block_shift);
         let base = self.blocks.get(bi).map_or(0, |v| v.get());
-        let start = base.saturating_add(self.delta(us(cell)));
-        let next = cell.saturating_add(1);
-        let end = if next == self.cells || next & ((1u32 << self.block_shift).wrapping_sub(1)) == 0
+        let start = base.saturating_add(self.delta(us(k)));
+        let next = k.saturating_add(1);
+        let end = if next == self.free_count
+            || next & ((1u32 << self.block_shift).wrapping_sub(1)) == 0
         {
             self.blocks.get(bi.saturating_add(1)).map_or(0, |v| v.get())
         } else {

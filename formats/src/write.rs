@@ -215,17 +215,24 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
         }
         boff[c + 1] = u32_of(stream.len())?;
     }
-    let count = boff;
+    // Index over free cells only (blocked cells have empty streams).
+    let mut free_off: Vec<u32> = (0..n)
+        .filter(|&c| !input.blocked[c])
+        .map(|c| boff[c])
+        .collect();
+    let nf = free_off.len();
+    free_off.push(boff[n]);
+    let count = free_off;
 
     // Offset index: smallest of the block sizes / delta widths that fit.
     let mut best: Option<(usize, u32, bool)> = None; // (size, shift, wide)
     for shift in 3u32..=7 {
         let b = 1usize << shift;
-        let nblocks = n.div_ceil(b);
+        let nblocks = nf.div_ceil(b);
         let mut max_delta = 0u32;
         for blk in 0..nblocks {
             let first = blk * b;
-            let last = (first + b).min(n) - 1;
+            let last = (first + b).min(nf) - 1;
             max_delta = max_delta.max(count[last] - count[first]);
         }
         for wide in [false, true] {
@@ -237,7 +244,7 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
             if max_delta > limit {
                 continue;
             }
-            let size = (nblocks + 1) * 4 + n * if wide { 2 } else { 1 };
+            let size = (nblocks + 1) * 4 + nf * if wide { 2 } else { 1 };
             if best.is_none_or(|(s, _, _)| size < s) {
                 best = Some((size, shift, wide));
             }
@@ -245,12 +252,12 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
     }
     let (_, shift, wide_deltas) = best.ok_or(WriteError::TooLarge)?;
     let b = 1usize << shift;
-    let nblocks = n.div_ceil(b);
+    let nblocks = nf.div_ceil(b);
     let mut blocks = Vec::with_capacity(nblocks + 1);
     for blk in 0..nblocks {
         blocks.push(count[blk * b]);
     }
-    blocks.push(count[n]);
+    blocks.push(count[nf]);
 
     // Occupancy.
     let mut occ = vec![0u8; n.div_ceil(8)];
@@ -310,8 +317,8 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
     for v in &blocks {
         blk.extend_from_slice(&v.to_le_bytes());
     }
-    let mut dl: Vec<u8> = Vec::with_capacity(n * 2);
-    for c in 0..n {
+    let mut dl: Vec<u8> = Vec::with_capacity(nf * 2);
+    for c in 0..nf {
         let d = count[c] - count[(c / b) * b];
         if wide_deltas {
             dl.extend_from_slice(&(d as u16).to_le_bytes());
@@ -320,8 +327,19 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
         }
     }
 
+    // Free rank per 64-cell word.
+    let mut ranks: Vec<u8> = Vec::with_capacity(n.div_ceil(64) * 4);
+    let mut acc = 0u32;
+    for w in 0..n.div_ceil(64) {
+        ranks.extend_from_slice(&acc.to_le_bytes());
+        acc += input.blocked[w * 64..((w + 1) * 64).min(n)]
+            .iter()
+            .filter(|b| !**b)
+            .count() as u32;
+    }
     let sections: [&[u8]; kind::COUNT as usize] = [
         &occ,
+        &ranks,
         &blk,
         &dl,
         &stream,
@@ -364,7 +382,15 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
     hd.extend_from_slice(&(input.cell_size as f32).to_le_bytes());
     hd.extend_from_slice(&(input.origin[0] as f32).to_le_bytes());
     hd.extend_from_slice(&(input.origin[1] as f32).to_le_bytes());
-    for v in [mtr_count, entry_count, vstart, ostart, shift, 0, 0] {
+    for v in [
+        mtr_count,
+        entry_count,
+        vstart,
+        ostart,
+        shift,
+        u32_of(nf)?,
+        0,
+    ] {
         hd.extend_from_slice(&v.to_le_bytes());
     }
     debug_assert_eq!(hd.len(), HEADER_LEN);

@@ -180,3 +180,77 @@ fn cells_entries_overlaps() {
     assert_eq!(m.overlapping(2).collect::<Vec<_>>(), vec![0]);
     assert_eq!(m.overlapping(7).count(), 0);
 }
+
+/// Free-rank indexing across 64-cell words: random occupancy on a grid
+/// whose width is not a multiple of 64, an entry per free cell whose
+/// values encode the cell, every cell checked.
+#[test]
+fn entries_of_every_cell_on_random_occupancy() {
+    for (w, h, seed) in [(70u32, 9u32, 1u64), (64, 3, 2), (1, 130, 3), (129, 2, 4)] {
+        let n = (w * h) as usize;
+        let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        let blocked: Vec<bool> = (0..n)
+            .map(|_| {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                x % 3 == 0
+            })
+            .collect();
+        let path = [[0.0, 0.0], [1.0, 0.0]];
+        let cum = [0.0, 1.0];
+        let mut cells: Vec<Vec<(u32, f64, f64)>> = vec![Vec::new(); 3];
+        for c in 0..n {
+            if !blocked[c] {
+                // One to three entries; MTR 0 always, 1 and 2 sometimes.
+                for m in 0..3 {
+                    if m == 0 || c % (m + 2) == 0 {
+                        cells[m].push((c as u32, (c % 1000) as f64 / 1000.0, 1.0));
+                    }
+                }
+            }
+        }
+        let mtrs: Vec<MtrInput> = cells
+            .iter()
+            .map(|cl| MtrInput {
+                edge: 0,
+                path: &path,
+                cum_length: &cum,
+                cells: cl,
+            })
+            .collect();
+        let bytes = write(&FileInput {
+            name: "rank",
+            source_hash: 0,
+            params_hash: 0,
+            width: w,
+            height: h,
+            cell_size: 1.0,
+            origin: [0.0, 0.0],
+            blocked: &blocked,
+            mtrs: &mtrs,
+            overlaps: &[(0, 1), (0, 2), (1, 2)],
+        })
+        .unwrap();
+        let m = MtrMap::from_bytes(&bytes).unwrap();
+        for c in 0..n {
+            let got: Vec<_> = m.entries(c as u32).collect();
+            if blocked[c] {
+                assert!(got.is_empty());
+                continue;
+            }
+            let want: Vec<u32> = (0..3)
+                .filter(|&k| k == 0 || c % (k as usize + 2) == 0)
+                .collect();
+            assert_eq!(
+                got.iter().map(|e| e.mtr).collect::<Vec<_>>(),
+                want,
+                "{w}x{h} cell {c}"
+            );
+            for e in &got {
+                assert!((f64::from(e.s) - (c % 1000) as f64 / 1000.0).abs() < 1e-5);
+                assert_eq!(e.t, 1.0);
+            }
+        }
+    }
+}

@@ -218,7 +218,11 @@ pub fn inspect_text(bytes: &[u8]) -> Result<String, MtrFileError> {
         o[0],
         o[1]
     );
-    let _ = writeln!(s, "cells per offset block: {}", 1u32 << f.block_shift());
+    let _ = writeln!(
+        s,
+        "free cells per offset block: {}",
+        1u32 << f.block_shift()
+    );
     let _ = writeln!(s, "sections:");
     let _ = writeln!(s, "  {:<20} {:>10} {:>10}", "kind", "offset", "bytes");
     let _ = writeln!(

@@ -262,9 +262,15 @@ fn fuzz_seeds_are_current() {
             continue;
         }
         let map = read_map(&p, &ReadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-        let c = mtrc::compile::compile(&map, &CompileParams::default()).unwrap_or_else(|e| panic!("{e}"));
+        let c = mtrc::compile::compile(&map, &CompileParams::default())
+            .unwrap_or_else(|e| panic!("{e}"));
         let bytes = mtrc::mtrfile::to_bytes(&c);
         check_lookups(&c, &bytes);
-        compare_or_update(&dir.join(name.replace(".map", ".mtr")), &bytes, update, "fuzz seed");
+        compare_or_update(
+            &dir.join(name.replace(".map", ".mtr")),
+            &bytes,
+            update,
+            "fuzz seed",
+        );
     }
 }
