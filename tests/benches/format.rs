@@ -10,10 +10,10 @@
 //! `cargo bench -p mtr-tests --bench format` (all maps) or
 //! `cargo bench -p mtr-tests --bench format -- AR0011SR battleground`
 //! (maps whose name contains one of the words).
+use core::hint::black_box;
 use mtr_runtime::MtrMap;
 use mtrc::model::CompileParams;
 use mtrc::read::{ReadOptions, read_map};
-use core::hint::black_box;
 use std::path::PathBuf;
 use std::time::Instant;
 

@@ -3,8 +3,8 @@
 //! `firmware/src/expected.rs`. The firmware (run under QEMU by
 //! `.ci/firmware.sh`) recomputes the same lookups on a Cortex-M4F and
 //! compares bit for bit.
-use mtr_runtime::MtrMap;
 use core::fmt::Write as _;
+use mtr_runtime::MtrMap;
 use std::path::PathBuf;
 
 fn root() -> PathBuf {

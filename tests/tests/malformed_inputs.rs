@@ -163,7 +163,26 @@ const CASES: &[(&str, &str, bool)] = &[
         "expected a map of at least 1x1 cells, found 3x0",
         true,
     ),
-    ("navmesh.mesh", "unsupported format: Polyanya .mesh", false),
+    (
+        "mesh-bad-version.mesh",
+        ":2:1: expected the mesh version 2 or 3, found '7'",
+        true,
+    ),
+    (
+        "mesh-bad-vertex-id.mesh",
+        ":7:9: expected a vertex id 1..3 in face 0, found 9",
+        true,
+    ),
+    (
+        "mesh-nothing-traversable.mesh",
+        "expected at least one traversable face",
+        true,
+    ),
+    (
+        "mesh-truncated.mesh",
+        ":5:1: expected x of vertex 1, found end of file",
+        true,
+    ),
     (
         "obj-bad-index.obj",
         ":4:7: expected a vertex index 1..3",

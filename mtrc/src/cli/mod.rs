@@ -34,7 +34,7 @@ Examples:
   mtrc render bars.mtr --layer mtr --mtr 3 -o mtr3.svg
 
 Map formats: Moving AI .map, PNG, PGM/PPM/PBM, GeoJSON, Polyanya and acd2d
-.poly, earcut .json, Wavefront .obj (see `mtrc render --help`).
+.poly, Polyanya .mesh, earcut .json, Wavefront .obj (see `mtrc render --help`).
 Exit status: 0 success, 2 bad input or usage, 1 internal failure."
 )]
 pub struct Cli {
@@ -123,7 +123,7 @@ pub struct MapArgs {
     #[arg(long, value_enum, default_value_t = ObstacleSide::Dark)]
     pub obstacle: ObstacleSide,
     /// Force the input format instead of guessing it from the extension: one
-    /// of movingai, png, pnm, geojson, earcut, poly, acd2d, obj.
+    /// of movingai, png, pnm, geojson, earcut, poly, acd2d, obj, mesh.
     #[arg(long, value_name = "FORMAT", value_parser = parse_format)]
     pub format: Option<mtrc::read::Format>,
 }

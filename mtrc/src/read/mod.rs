@@ -12,8 +12,9 @@
 //! | `.poly` starting with `poly` | Polyanya polygon map ([`poly`]) | rasterized | yes |
 //! | `.poly` starting with a number | jmlien/acd2d chains ([`poly`]) | rasterized | yes |
 //! | `.obj` | Wavefront OBJ, footprint on the x–z plane ([`obj`]) | rasterized | no |
+//! | `.mesh` | Polyanya navigation mesh v2/v3 ([`mesh`]) | rasterized | no |
 //!
-//! Anything else (including Polyanya `.mesh` navmeshes) is an
+//! Anything else is an
 //! [`ReadError::Unsupported`] error. Grid and bitmap files put row 0 at the
 //! first text row / top image row (world `y` down the picture), with the
 //! origin at (0, 0) and `cell_size` world units per cell (default 1).
@@ -30,6 +31,7 @@ use std::path::Path;
 pub mod bitmap;
 pub mod earcut;
 pub mod geojson;
+pub mod mesh;
 pub mod movingai;
 pub mod obj;
 pub mod pnm;
@@ -59,6 +61,8 @@ pub enum Format {
     Acd2dPoly,
     /// Wavefront `.obj` of extruded obstacles (y up); footprint on x–z.
     Obj,
+    /// Polyanya navigation mesh `.mesh`, version 2 or 3.
+    Mesh,
 }
 
 impl Format {
@@ -73,10 +77,11 @@ impl Format {
             Format::Poly => "poly",
             Format::Acd2dPoly => "acd2d",
             Format::Obj => "obj",
+            Format::Mesh => "mesh",
         }
     }
     /// Every format, in a fixed order.
-    pub const ALL: [Format; 8] = [
+    pub const ALL: [Format; 9] = [
         Format::MovingAi,
         Format::Png,
         Format::Pnm,
@@ -85,6 +90,7 @@ impl Format {
         Format::Poly,
         Format::Acd2dPoly,
         Format::Obj,
+        Format::Mesh,
     ];
     /// Parses a [`Format::name`].
     pub fn from_name(s: &str) -> Option<Format> {
@@ -202,18 +208,12 @@ pub fn detect_format(name: &str, bytes: &[u8]) -> Result<Format, ReadError> {
             _ => Format::Poly,
         },
         "obj" => Format::Obj,
-        "mesh" => {
-            return Err(ReadError::Unsupported {
-                file: name.to_string(),
-                msg: "Polyanya .mesh navmeshes are not read; use the map's .poly or .map version"
-                    .into(),
-            });
-        }
+        "mesh" => Format::Mesh,
         _ => {
             return Err(ReadError::Unsupported {
                 file: name.to_string(),
                 msg: format!(
-                    "cannot tell the format from the extension {:?}; expected one of .map .png .pgm .ppm .pbm .pnm .geojson .json .poly .obj (or pass --format)",
+                    "cannot tell the format from the extension {:?}; expected one of .map .png .pgm .ppm .pbm .pnm .geojson .json .poly .obj .mesh (or pass --format)",
                     ext
                 ),
             });
@@ -265,6 +265,7 @@ pub fn read_map_bytes(
         Format::Poly => with_raster(name, poly::parse_polyanya(name, bytes)?, cs)?,
         Format::Acd2dPoly => with_raster(name, poly::parse_acd2d(name, bytes)?, cs)?,
         Format::Obj => (obj::parse(name, bytes, cs)?, None),
+        Format::Mesh => (mesh::parse(name, bytes, cs)?, None),
     };
     let stem = Path::new(name)
         .file_stem()
