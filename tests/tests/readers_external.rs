@@ -68,7 +68,6 @@ fn every_external_map_reads() {
     files.sort();
     let mut read = 0;
     for f in &files {
-        let ext = f.extension().and_then(|e| e.to_str()).unwrap_or("");
         let mut r = read_map(f, &ReadOptions::default());
         if let Err(mtrc::error::ReadError::TooLarge { .. }) = r {
             // random-300.poly spans 100000 units: read it at a coarser cell size.
@@ -80,21 +79,18 @@ fn every_external_map_reads() {
                 },
             );
         }
-        {
-            {
-                let m = r.unwrap_or_else(|e| panic!("{e}"));
-                assert!(m.grid.free_count() > 0, "{}: no free cell", f.display());
-                assert!(
-                    m.grid.free_count() < m.grid.len(),
-                    "{}: no blocked cell",
-                    f.display()
-                );
-                render_smoke(&m);
-                read += 1;
-            }
-        }
+        let m = r.unwrap_or_else(|e| panic!("{e}"));
+        assert!(m.grid.free_count() > 0, "{}: no free cell", f.display());
+        assert!(
+            m.grid.free_count() < m.grid.len(),
+            "{}: no blocked cell",
+            f.display()
+        );
+        render_smoke(&m);
+        read += 1;
     }
-    assert!(read >= 30, "read only {read} files");
+    assert_eq!(read, files.len());
+    assert!(read >= 39, "read only {read} files");
 }
 
 /// The Polyanya polygonisation and both navmeshes of DAO `arena` rasterize
