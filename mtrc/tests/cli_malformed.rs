@@ -1,4 +1,5 @@
-//! The `mtrc` binary on the malformed corpus (`tests/malformed/`): exit
+//! The `mtrc` binary (`render` and `compile`) on the malformed corpus
+//! (`tests/malformed/`): exit
 //! status 2, an `error:` line naming the file, no panic, and no output file
 //! (nor a temporary one) left behind. Plus the other exit statuses: 0 on
 //! success with the file written, 2 on a usage error.
@@ -46,7 +47,11 @@ fn every_malformed_file_exits_2_with_a_clear_error_and_no_output() {
     assert!(files.len() >= 30);
     for f in &files {
         let shown = f.display().to_string();
-        for (cmd, out) in [("render", "out.png"), ("render", "out.svg")] {
+        for (cmd, out) in [
+            ("render", "out.png"),
+            ("render", "out.svg"),
+            ("compile", "out.mtr"),
+        ] {
             let out_path = dir.join(out);
             let (code, stdout, stderr) = mtrc(&[cmd, &shown, "-o", out_path.to_str().unwrap()]);
             assert_eq!(code, 2, "{cmd} {shown}: exit {code}, stderr {stderr}");
@@ -70,6 +75,31 @@ fn every_malformed_file_exits_2_with_a_clear_error_and_no_output() {
             );
         }
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_failed_compile_leaves_an_existing_output_untouched() {
+    let dir = scratch("keep");
+    let map = dir.join("blocked.map");
+    std::fs::write(&map, "type octile\nheight 2\nwidth 2\nmap\n@@\n@@\n").unwrap();
+    let out = dir.join("old.mtr");
+    std::fs::write(&out, b"previous bytes").unwrap();
+    let (code, _, stderr) = mtrc(&[
+        "compile",
+        map.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.starts_with("error: ") && stderr.contains("no free cells"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read(&out).unwrap(), b"previous bytes");
+    let mut left = entries(&dir);
+    left.sort();
+    assert_eq!(left, ["blocked.map", "old.mtr"]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
