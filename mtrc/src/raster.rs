@@ -559,6 +559,95 @@ mod tests {
     }
 
     #[test]
+    fn rule_matches_clipped_area_with_holes() {
+        // Obstacles with a hole, and a boundary with a hole: the blocked
+        // region is outer minus hole, its area in a cell is the difference of
+        // the two clipped areas (the hole lies inside the outer ring).
+        let mut rng = Rng(0x0bad_cafe_f00d_1234);
+        let mut checked = 0;
+        for round in 0..40 {
+            let cs = [1.0, 0.7][round % 2];
+            let with_hole = |rng: &mut Rng, cx: f64, cy: f64, r: f64| -> Polygon {
+                // The centre must be inside the outer ring (a star polygon
+                // with an angular gap over 180 degrees leaves it outside).
+                let contains = |ring: &Ring, p: Point| {
+                    let mut inside = false;
+                    for i in 0..ring.len() {
+                        let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+                        if (a[1] <= p[1]) != (b[1] <= p[1])
+                            && p[0] < a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1])
+                        {
+                            inside = !inside;
+                        }
+                    }
+                    inside
+                };
+                let outer = loop {
+                    if let Ok(o) = clean_ring(&star(rng, cx, cy, r))
+                        && contains(&o, [cx, cy])
+                    {
+                        break o;
+                    }
+                };
+                // The hole stays inside the largest disc about the centre
+                // that the outer ring contains, so it is inside the outer ring.
+                let seg_dist = |a: Point, b: Point| {
+                    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+                    let t = (((cx - a[0]) * dx + (cy - a[1]) * dy) / (dx * dx + dy * dy))
+                        .clamp(0.0, 1.0);
+                    ((a[0] + t * dx - cx).powi(2) + (a[1] + t * dy - cy).powi(2)).sqrt()
+                };
+                let inr = (0..outer.len())
+                    .map(|i| seg_dist(outer[i], outer[(i + 1) % outer.len()]))
+                    .fold(f64::INFINITY, f64::min);
+                let hole = loop {
+                    if let Ok(h) = clean_ring(&star(rng, cx, cy, 0.9 * inr)) {
+                        break h;
+                    }
+                };
+                Polygon {
+                    outer,
+                    holes: vec![hole],
+                }
+            };
+            let (cx, cy) = (4.0 + rng.next() * 12.0, 4.0 + rng.next() * 12.0);
+            let rad = 3.0 + rng.next() * 9.0;
+            let obstacle = with_hole(&mut rng, cx, cy, rad);
+            let boundary = with_hole(&mut rng, 10.0, 10.0, 14.0);
+            let pm = PolygonMap {
+                boundary: Some(boundary.clone()),
+                obstacles: vec![obstacle.clone()],
+            };
+            let g = rasterize("t", &pm, cs).unwrap();
+            let tg = |r: &Ring| -> Ring {
+                r.iter()
+                    .map(|p| [(p[0] - g.origin[0]) / cs, (p[1] - g.origin[1]) / cs])
+                    .collect()
+            };
+            let (bo, bh) = (tg(&boundary.outer), tg(&boundary.holes[0]));
+            let (oo, oh) = (tg(&obstacle.outer), tg(&obstacle.holes[0]));
+            for r in 0..g.height {
+                for c in 0..g.width {
+                    let (cf, rf) = (c as f64, r as f64);
+                    let outside = 1.0 - clip_area(&bo, cf, rf) + clip_area(&bh, cf, rf);
+                    let covered = clip_area(&oo, cf, rf) - clip_area(&oh, cf, rf);
+                    let worst = outside.max(covered);
+                    if (worst > 1e-9 && worst < 1e-6) || (1e-9..1e-6).contains(&covered.abs()) {
+                        continue;
+                    }
+                    assert_eq!(
+                        g.blocked[g.index(c, r)],
+                        worst > 1e-9,
+                        "round {round} cell ({c}, {r}): outside {outside}, covered {covered}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 8000, "{checked}");
+    }
+
+    #[test]
     fn grid_aligned_square_blocks_exactly_its_cells() {
         let sq = |x0: f64, y0: f64, x1: f64, y1: f64| vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]];
         let pm = PolygonMap {
