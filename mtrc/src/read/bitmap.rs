@@ -127,6 +127,57 @@ mod tests {
     }
 
     #[test]
+    fn palette_one_bit_and_sixteen_bit_pngs_expand() {
+        let o = ReadOptions::default();
+        // Palette: index 0 = black, 1 = white.
+        let mut out = Vec::new();
+        {
+            let mut e = png::Encoder::new(&mut out, 3, 1);
+            e.set_color(png::ColorType::Indexed);
+            e.set_depth(png::BitDepth::Eight);
+            e.set_palette(vec![0, 0, 0, 255, 255, 255]);
+            e.write_header()
+                .unwrap()
+                .write_image_data(&[0, 1, 0])
+                .unwrap();
+        }
+        assert_eq!(
+            parse_png("p.png", &out, &o).unwrap().blocked,
+            vec![true, false, true]
+        );
+        // 1-bit grey: bits 1 0 1 1 (1 = white).
+        let mut out = Vec::new();
+        {
+            let mut e = png::Encoder::new(&mut out, 4, 1);
+            e.set_color(png::ColorType::Grayscale);
+            e.set_depth(png::BitDepth::One);
+            e.write_header()
+                .unwrap()
+                .write_image_data(&[0b1011_0000])
+                .unwrap();
+        }
+        assert_eq!(
+            parse_png("b.png", &out, &o).unwrap().blocked,
+            vec![false, true, false, false]
+        );
+        // 16-bit grey: 0x0100 (dark) and 0xff00 (light).
+        let mut out = Vec::new();
+        {
+            let mut e = png::Encoder::new(&mut out, 2, 1);
+            e.set_color(png::ColorType::Grayscale);
+            e.set_depth(png::BitDepth::Sixteen);
+            e.write_header()
+                .unwrap()
+                .write_image_data(&[1, 0, 255, 0])
+                .unwrap();
+        }
+        assert_eq!(
+            parse_png("s.png", &out, &o).unwrap().blocked,
+            vec![true, false]
+        );
+    }
+
+    #[test]
     fn garbage_is_an_error() {
         let e = parse_png(
             "x.png",
