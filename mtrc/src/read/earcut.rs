@@ -10,40 +10,41 @@
 //! vertices (128 of them there) are skipped, since they enclose nothing.
 //! Non-finite coordinates, and an outer ring with fewer than 3 distinct
 //! vertices, are still errors.
-use super::geojson::{parse_json, points, ring_with};
+use super::geojson::{Ctx, points, ring_with};
 use crate::error::ReadError;
 use crate::map::{Polygon, PolygonMap};
 use crate::raster::clean_ring_with;
 
 /// Parses an earcut ring array.
 pub fn parse(name: &str, bytes: &[u8]) -> Result<PolygonMap, ReadError> {
-    let v = parse_json(name, bytes)?;
+    let cx = Ctx { name, bytes };
+    let v = super::json::parse(name, bytes)?;
     let rings = v.as_array().ok_or_else(|| {
-        ReadError::inn(
-            name,
+        cx.err(
+            &v,
             "top level",
             "expected an array of rings [[[x, y], ...], ...]",
         )
     })?;
     if rings.is_empty() {
-        return Err(ReadError::inn(
-            name,
+        return Err(cx.err(
+            &v,
             "top level",
             "expected at least one ring (the outer boundary), found none",
         ));
     }
-    let outer = ring_with(name, "ring 0 (outer boundary)", &rings[0], true)?;
+    let outer = ring_with(cx, "ring 0 (outer boundary)", &rings[0], true)?;
     let mut holes = Vec::new();
     for (k, r) in rings[1..].iter().enumerate() {
         let place = format!("ring {} (hole)", k + 1);
-        let pts = points(name, &place, r)?;
+        let pts = points(cx, &place, r)?;
         let finite = pts.iter().all(|p| p[0].is_finite() && p[1].is_finite());
         match clean_ring_with(&pts, true) {
             Ok(ring) => holes.push(ring),
             // With crossings allowed, a finite ring fails only when it
             // encloses nothing: skip it.
             Err(_) if finite => {}
-            Err(m) => return Err(ReadError::inn(name, &place, m)),
+            Err(m) => return Err(cx.err(r, &place, m)),
         }
     }
     Ok(PolygonMap {
@@ -63,7 +64,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            e.starts_with("w.json: ring 0 (outer boundary): open or degenerate ring"),
+            e.starts_with("w.json:1:2: ring 0 (outer boundary): open or degenerate ring"),
             "{e}"
         );
     }

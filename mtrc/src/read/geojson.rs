@@ -8,47 +8,37 @@
 //! be `"obstacle"`; any other value, and any geometry other than Polygon or
 //! MultiPolygon, is an error. Coordinates are `[x, y]` (a third value is
 //! ignored), in world units, `y` as in the file. Rings may be closed
-//! (GeoJSON style) or not. JSON syntax errors give line and column; errors in
-//! the geometry name the feature, polygon and ring.
+//! (GeoJSON style) or not. Every error gives the line and column of the
+//! offending JSON value (parsed by [`super::json`], which keeps positions);
+//! geometry errors also name the feature, polygon and ring.
+use super::json::{J, Node, err_at};
 use crate::error::ReadError;
 use crate::map::{Point, Polygon, PolygonMap};
 use crate::raster::clean_ring_with;
-use serde_json::Value;
 
-/// Parses JSON, turning syntax errors into positioned [`ReadError`]s.
-pub(crate) fn parse_json(name: &str, bytes: &[u8]) -> Result<Value, ReadError> {
-    serde_json::from_slice(bytes).map_err(|e| {
-        let msg = format!("expected valid JSON: {e}");
-        // serde_json appends " at line L column C"; keep only the reason.
-        let msg = match msg.rfind(" at line ") {
-            Some(i) => msg[..i].to_string(),
-            None => msg,
-        };
-        ReadError::at(name, e.line().max(1) as u32, e.column().max(1) as u32, msg)
-    })
+/// Where we are: the file, its bytes (for line:col) and the place named in messages.
+#[derive(Clone, Copy)]
+pub(crate) struct Ctx<'a> {
+    pub name: &'a str,
+    pub bytes: &'a [u8],
 }
 
-/// Reads a ring `[[x, y], ...]`.
-pub(crate) fn ring(name: &str, place: &str, v: &Value) -> Result<Vec<Point>, ReadError> {
-    ring_with(name, place, v, false)
-}
-
-/// [`ring`], optionally tolerating crossing edges (see [`crate::raster::clean_ring_with`]).
-pub(crate) fn ring_with(
-    name: &str,
-    place: &str,
-    v: &Value,
-    allow_crossings: bool,
-) -> Result<Vec<Point>, ReadError> {
-    clean_ring_with(&points(name, place, v)?, allow_crossings)
-        .map_err(|m| ReadError::inn(name, place, m))
+impl Ctx<'_> {
+    /// An error at `node`, prefixed by the place (`feature 3, ring 1`).
+    pub fn err(&self, node: &Node, place: &str, msg: impl core::fmt::Display) -> ReadError {
+        err_at(self.name, self.bytes, node.pos, format!("{place}: {msg}"))
+    }
 }
 
 /// Reads the positions `[[x, y], ...]` of a ring, unchecked.
-pub(crate) fn points(name: &str, place: &str, v: &Value) -> Result<Vec<Point>, ReadError> {
-    let arr = v
-        .as_array()
-        .ok_or_else(|| ReadError::inn(name, place, "expected an array of [x, y] positions"))?;
+pub(crate) fn points(cx: Ctx<'_>, place: &str, v: &Node) -> Result<Vec<Point>, ReadError> {
+    let arr = v.as_array().ok_or_else(|| {
+        cx.err(
+            v,
+            place,
+            format!("expected an array of [x, y] positions, found {}", v.kind()),
+        )
+    })?;
     let mut out = Vec::with_capacity(arr.len());
     for (i, p) in arr.iter().enumerate() {
         let xy = p
@@ -57,91 +47,90 @@ pub(crate) fn points(name: &str, place: &str, v: &Value) -> Result<Vec<Point>, R
             .and_then(|a| Some([a[0].as_f64()?, a[1].as_f64()?]));
         match xy {
             Some(xy) => out.push(xy),
-            None => {
-                return Err(ReadError::inn(
-                    name,
-                    place,
-                    format!("position {i}: expected [x, y] numbers, found {p}"),
-                ));
-            }
+            None => return Err(cx.err(p, place, format!("position {i}: expected [x, y] numbers"))),
         }
     }
     Ok(out)
 }
 
-fn polygon(name: &str, place: &str, v: &Value) -> Result<Polygon, ReadError> {
+/// A checked ring (see [`crate::raster::clean_ring_with`]); errors point at the ring.
+pub(crate) fn ring_with(
+    cx: Ctx<'_>,
+    place: &str,
+    v: &Node,
+    allow_crossings: bool,
+) -> Result<Vec<Point>, ReadError> {
+    clean_ring_with(&points(cx, place, v)?, allow_crossings).map_err(|m| cx.err(v, place, m))
+}
+
+fn polygon(cx: Ctx<'_>, place: &str, v: &Node) -> Result<Polygon, ReadError> {
     let rings = v
         .as_array()
-        .ok_or_else(|| ReadError::inn(name, place, "expected an array of rings"))?;
+        .ok_or_else(|| cx.err(v, place, "expected an array of rings"))?;
     if rings.is_empty() {
-        return Err(ReadError::inn(
-            name,
-            place,
-            "expected at least one ring, found none",
-        ));
+        return Err(cx.err(v, place, "expected at least one ring, found none"));
     }
-    let outer = ring(name, &format!("{place}, ring 0"), &rings[0])?;
+    let outer = ring_with(cx, &format!("{place}, ring 0"), &rings[0], false)?;
     let holes = rings[1..]
         .iter()
         .enumerate()
-        .map(|(k, r)| ring(name, &format!("{place}, ring {}", k + 1), r))
+        .map(|(k, r)| ring_with(cx, &format!("{place}, ring {}", k + 1), r, false))
         .collect::<Result<_, _>>()?;
     Ok(Polygon { outer, holes })
 }
 
-fn geometry(name: &str, place: &str, g: &Value) -> Result<Vec<Polygon>, ReadError> {
-    let ty = g.get("type").and_then(Value::as_str).unwrap_or("");
-    let coords = g.get("coordinates");
-    match (ty, coords) {
-        ("Polygon", Some(c)) => Ok(vec![polygon(name, place, c)?]),
+fn geometry(cx: Ctx<'_>, place: &str, g: &Node) -> Result<Vec<Polygon>, ReadError> {
+    let ty = g.get("type").and_then(Node::as_str).unwrap_or("");
+    match (ty, g.get("coordinates")) {
+        ("Polygon", Some(c)) => Ok(vec![polygon(cx, place, c)?]),
         ("MultiPolygon", Some(c)) => {
             let parts = c
                 .as_array()
-                .ok_or_else(|| ReadError::inn(name, place, "expected an array of polygons"))?;
+                .ok_or_else(|| cx.err(c, place, "expected an array of polygons"))?;
             parts
                 .iter()
                 .enumerate()
-                .map(|(j, p)| polygon(name, &format!("{place}, polygon {j}"), p))
+                .map(|(j, p)| polygon(cx, &format!("{place}, polygon {j}"), p))
                 .collect()
         }
-        ("Polygon" | "MultiPolygon", None) => {
-            Err(ReadError::inn(name, place, "expected 'coordinates'"))
+        ("Polygon" | "MultiPolygon", None) => Err(cx.err(g, place, "expected 'coordinates'")),
+        _ => {
+            let found = g
+                .get("type")
+                .map(Node::kind)
+                .unwrap_or_else(|| "none".into());
+            Err(cx.err(
+                g,
+                place,
+                format!("expected a Polygon or MultiPolygon geometry, found type {found}"),
+            ))
         }
-        _ => Err(ReadError::inn(
-            name,
-            place,
-            format!(
-                "expected a Polygon or MultiPolygon geometry, found type {}",
-                g.get("type").unwrap_or(&Value::Null)
-            ),
-        )),
     }
 }
 
 /// Parses a GeoJSON polygon map.
 pub fn parse(name: &str, bytes: &[u8]) -> Result<PolygonMap, ReadError> {
-    let v = parse_json(name, bytes)?;
-    let ty = v.get("type").and_then(Value::as_str).unwrap_or("");
-    let features: Vec<&Value> = match ty {
+    let cx = Ctx { name, bytes };
+    let v = super::json::parse(name, bytes)?;
+    let ty = v.get("type").and_then(Node::as_str).unwrap_or("");
+    let features: Vec<&Node> = match ty {
         "FeatureCollection" => v
             .get("features")
-            .and_then(Value::as_array)
-            .ok_or_else(|| {
-                ReadError::inn(name, "FeatureCollection", "expected a 'features' array")
-            })?
+            .and_then(Node::as_array)
+            .ok_or_else(|| cx.err(&v, "FeatureCollection", "expected a 'features' array"))?
             .iter()
             .collect(),
         "Feature" => vec![&v],
         "Polygon" | "MultiPolygon" => {
-            let obstacles = geometry(name, "geometry", &v)?;
+            let obstacles = geometry(cx, "geometry", &v)?;
             return Ok(PolygonMap {
                 boundary: None,
                 obstacles,
             });
         }
         _ => {
-            return Err(ReadError::inn(
-                name,
+            return Err(cx.err(
+                &v,
                 "top level",
                 "expected a GeoJSON object of type FeatureCollection, Feature, Polygon or MultiPolygon",
             ));
@@ -150,32 +139,32 @@ pub fn parse(name: &str, bytes: &[u8]) -> Result<PolygonMap, ReadError> {
     let mut pm = PolygonMap::default();
     for (i, f) in features.iter().enumerate() {
         let place = format!("feature {i}");
-        if f.get("type").and_then(Value::as_str) != Some("Feature") {
-            return Err(ReadError::inn(
-                name,
-                &place,
-                "expected an object of type Feature",
-            ));
+        if f.get("type").and_then(Node::as_str) != Some("Feature") {
+            return Err(cx.err(f, &place, "expected an object of type Feature"));
         }
         let role = match f.get("properties").and_then(|p| p.get("role")) {
-            None | Some(Value::Null) => "obstacle",
-            Some(Value::String(s)) if s == "boundary" || s == "obstacle" => s.as_str(),
+            None => "obstacle",
+            Some(Node { v: J::Null, .. }) => "obstacle",
+            Some(Node { v: J::Str(s), .. }) if s == "boundary" || s == "obstacle" => s.as_str(),
             Some(other) => {
-                return Err(ReadError::inn(
-                    name,
+                return Err(cx.err(
+                    other,
                     &place,
-                    format!("expected role \"boundary\" or \"obstacle\", found {other}"),
+                    format!(
+                        "expected role \"boundary\" or \"obstacle\", found {}",
+                        other.kind()
+                    ),
                 ));
             }
         };
         let g = f
             .get("geometry")
-            .ok_or_else(|| ReadError::inn(name, &place, "expected a 'geometry'"))?;
-        let polys = geometry(name, &place, g)?;
+            .ok_or_else(|| cx.err(f, &place, "expected a 'geometry'"))?;
+        let polys = geometry(cx, &place, g)?;
         if role == "boundary" {
             if pm.boundary.is_some() {
-                return Err(ReadError::inn(
-                    name,
+                return Err(cx.err(
+                    f,
                     &place,
                     "expected one boundary feature, found a second one",
                 ));
@@ -183,21 +172,15 @@ pub fn parse(name: &str, bytes: &[u8]) -> Result<PolygonMap, ReadError> {
             let mut it = polys.into_iter();
             match (it.next(), it.next()) {
                 (Some(p), None) => pm.boundary = Some(p),
-                _ => {
-                    return Err(ReadError::inn(
-                        name,
-                        &place,
-                        "expected the boundary to be a single polygon",
-                    ));
-                }
+                _ => return Err(cx.err(g, &place, "expected the boundary to be a single polygon")),
             }
         } else {
             pm.obstacles.extend(polys);
         }
     }
     if pm.boundary.is_none() && pm.obstacles.is_empty() {
-        return Err(ReadError::inn(
-            name,
+        return Err(cx.err(
+            &v,
             "top level",
             "expected at least one polygon feature, found none",
         ));
@@ -221,16 +204,19 @@ mod tests {
     }
 
     #[test]
-    fn errors_name_feature_and_ring() {
-        let src = br#"{"type":"Feature","properties":null,"geometry":{"type":"Polygon","coordinates":[[[0,0],[1,1],[1,0],[0,1]]]}}"#;
+    fn errors_name_line_column_feature_and_ring() {
+        let src = b"{\"type\":\"Feature\",\"properties\":null,\n \"geometry\":{\"type\":\"Polygon\",\"coordinates\":[[[0,0],[1,1],[1,0],[0,1]]]}}";
         let e = parse("g.geojson", src).unwrap_err().to_string();
         assert!(
-            e.starts_with("g.geojson: feature 0, ring 0: self-intersecting ring"),
+            e.starts_with("g.geojson:2:46: feature 0, ring 0: self-intersecting ring"),
             "{e}"
         );
         let e = parse("g.geojson", b"{\"type\":\n  \"Feature\",,}")
             .unwrap_err()
             .to_string();
-        assert!(e.starts_with("g.geojson:2:13: expected valid JSON"), "{e}");
+        assert!(
+            e.starts_with("g.geojson:2:13: expected a member name in quotes"),
+            "{e}"
+        );
     }
 }

@@ -31,6 +31,7 @@ use std::path::Path;
 pub mod bitmap;
 pub mod earcut;
 pub mod geojson;
+pub(crate) mod json;
 pub mod mesh;
 pub mod movingai;
 pub mod obj;
