@@ -53,7 +53,9 @@
 //!    different junction nodes joins them (at most once per pair, so no loop
 //!    is lost); cells with one neighbour are end nodes; chains of
 //!    2-neighbour cells between nodes are edges; a closed chain with no node
-//!    becomes one edge from and to a [`NodeKind::Loop`] node. Each edge's
+//!    gets two [`NodeKind::Loop`] nodes half-way apart and becomes two open
+//!    edges ([`MaParams::split_loops`]; one closed edge on a single Loop node
+//!    when off), so that no cell sees its path across a seam at s = 0 = 1. Each edge's
 //!    cells form a 4-connected chain ([`MedialAxis::edge_cells`]); its
 //!    polyline runs through the centres of those cells with the corner cell
 //!    of each staircase step left out ([`MedialAxis::polyline_cells`]), so
@@ -103,6 +105,13 @@ pub struct MaParams {
     /// corner that the junction sees anyway. [Unit: dimensionless, ≥ 0;
     /// `spur_factor = spur_taper = 0` keeps every spur]
     pub spur_taper: f64,
+    /// Split a closed loop that has no junction into two edges between two
+    /// [`NodeKind::Loop`] nodes half-way apart (default `true`). A supporting
+    /// path is parameterized on [0, 1]; on one closed edge, a cell that sees
+    /// the part of the loop across the seam would see two pieces, [0, a] and
+    /// [b, 1], and could not join that MTR. `false` gives one closed edge
+    /// from and to a single Loop node.
+    pub split_loops: bool,
 }
 
 impl Default for MaParams {
@@ -130,6 +139,7 @@ impl MaParams {
             min_obstacle: lambda,
             spur_factor: 1.0,
             spur_taper: 1.5,
+            split_loops: true,
         }
     }
 
@@ -169,6 +179,7 @@ impl MaParams {
             } else {
                 1.5
             },
+            split_loops: self.split_loops,
         }
     }
 }
@@ -401,7 +412,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
     remove_isolated(&mut skel, dims);
 
     // Step 4: spur pruning, then the final graph.
-    let mut ex = extract(grid, dims, &skel, &work_df);
+    let mut ex = extract(grid, dims, &skel, &work_df, params.split_loops);
     let spur_key: Vec<u64> = work_df.dist2.iter().map(|&d| d as u64 + 1).collect();
     for _round in 0..64 {
         if params.spur_factor <= 0.0 && params.spur_taper <= 0.0 {
@@ -458,7 +469,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
         }
         thin(&mut skel, dims, &spur_key, None, true, &simple);
         remove_isolated(&mut skel, dims);
-        ex = extract(grid, dims, &skel, &work_df);
+        ex = extract(grid, dims, &skel, &work_df, params.split_loops);
     }
 
     MedialAxis {
@@ -631,13 +642,16 @@ fn thin(
         levels.dedup();
         (Vec::new(), levels)
     };
-    let level_of = |i: usize| {
-        if dense {
-            rank[key[i] as usize] as usize
-        } else {
-            levels.partition_point(|&k| k < key[i])
-        }
-    };
+    // Level of every foreground cell, once (cells only ever leave `fg`).
+    let lvl: Vec<u32> = (0..n)
+        .map(|i| match (fg[i], dense) {
+            (false, _) => 0,
+            (true, true) => rank[key[i] as usize],
+            (true, false) => levels.partition_point(|&k| k < key[i]) as u32,
+        })
+        .collect();
+    drop(rank);
+    let level_of = |i: usize| lvl[i] as usize;
     let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); levels.len()];
     let mut inq = vec![false; n];
     for i in 0..n {
@@ -713,7 +727,13 @@ struct Extracted {
 }
 
 /// Step 5: graph of the skeleton (see the module docs).
-fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted {
+fn extract(
+    grid: &Grid,
+    d: Dims,
+    skel: &[bool],
+    df: &DistanceField,
+    split_loops: bool,
+) -> Extracted {
     let n = d.w * d.h;
     let deg: Vec<u8> = (0..n)
         .map(|i| {
@@ -970,7 +990,24 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
         }
         if closed {
             cells.push(s as u32);
-            push_edge(id, id, cells, &mut out);
+            if split_loops && cells.len() >= 5 {
+                // Two Loop nodes half-way apart, two open edges.
+                let mid = cells.len() / 2;
+                let id2 = nodes.len() as u32;
+                let mc = cells[mid];
+                nodes.push(MaNode {
+                    pos: center(mc),
+                    kind: NodeKind::Loop,
+                });
+                node_cells.push(mc);
+                node_of[mc as usize] = id2;
+                let second = cells[mid..].to_vec();
+                cells.truncate(mid + 1);
+                push_edge(id, id2, cells, &mut out);
+                push_edge(id2, id, second, &mut out);
+            } else {
+                push_edge(id, id, cells, &mut out);
+            }
         }
     }
 
@@ -1496,6 +1533,33 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn a_pure_loop_is_split_in_two_open_edges() {
+        // Square room, square pillar: the corner spurs taper and go, leaving
+        // a loop with no junction.
+        let mut g = room(32, 32);
+        block(&mut g, 11, 11, 20, 20);
+        let ma = run(&g, &MaParams::default());
+        assert_eq!(cycle_rank(&ma.graph), 1);
+        assert_eq!(ma.graph.nodes.len(), 2, "{:?}", ma.graph.nodes);
+        assert!(ma.graph.nodes.iter().all(|n| n.kind == NodeKind::Loop));
+        assert_eq!(ma.graph.edges.len(), 2);
+        assert!(ma.graph.edges.iter().all(|e| e.a != e.b));
+        // The halves have about equal length.
+        let (l0, l1) = (ma.graph.edges[0].length, ma.graph.edges[1].length);
+        assert!((l0 - l1).abs() <= 2.0, "{l0} vs {l1}");
+        let one = MaParams {
+            split_loops: false,
+            ..MaParams::default()
+        };
+        let ma = run(&g, &one);
+        assert_eq!(ma.graph.nodes.len(), 1);
+        assert_eq!(ma.graph.edges.len(), 1);
+        let e = &ma.graph.edges[0];
+        assert_eq!(e.a, e.b);
+        assert_eq!(e.polyline.first(), e.polyline.last());
+    }
+
+    #[test]
     fn separate_rooms_give_separate_components() {
         let mut g = room(60, 30);
         block(&mut g, 30, 0, 31, 29); // a full wall
@@ -1547,6 +1611,7 @@ pub(crate) mod tests {
             min_obstacle: -1.0,
             spur_factor: f64::INFINITY,
             spur_taper: -0.5,
+            split_loops: true,
         };
         assert!(bad.validate().is_err());
         assert_eq!(medial_axis(&g, &df, &bad), medial_axis(&g, &df, &p));
