@@ -9,7 +9,7 @@
 //! MultiPolygon, is an error. Coordinates are `[x, y]` (a third value is
 //! ignored), in world units, `y` as in the file. Rings may be closed
 //! (GeoJSON style) or not. Every error gives the line and column of the
-//! offending JSON value (parsed by [`super::json`], which keeps positions);
+//! offending JSON value (parsed by our own `read/json.rs`, which keeps positions);
 //! geometry errors also name the feature, polygon and ring.
 use super::json::{J, Node, err_at};
 use crate::error::ReadError;
