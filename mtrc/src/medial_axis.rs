@@ -55,7 +55,8 @@
 //!    2-neighbour cells between nodes are edges; a closed chain with no node
 //!    gets two [`NodeKind::Loop`] nodes half-way apart and becomes two open
 //!    edges ([`MaParams::split_loops`]; one closed edge on a single Loop node
-//!    when off), so that no cell sees its path across a seam at s = 0 = 1. Each edge's
+//!    when off), so that no cell sees its path across a seam at s = 0 = 1;
+//!    an edge that leaves a junction and returns to it is split the same way. Each edge's
 //!    cells form a 4-connected chain ([`MedialAxis::edge_cells`]); its
 //!    polyline runs through the centres of those cells with the corner cell
 //!    of each staircase step left out ([`MedialAxis::polyline_cells`]), so
@@ -901,6 +902,9 @@ fn extract(
         out.polyline_cells.push(vcells);
     };
 
+    // Edges that leave a node and come back to it (a loop through one
+    // junction), split below like loops without a junction.
+    let mut self_loops: Vec<(u32, Vec<u32>)> = Vec::new();
     for nid in 0..nodes.len() as u32 {
         let rep = node_cells[nid as usize];
         for &u in &clusters[nid as usize] {
@@ -947,10 +951,30 @@ fn extract(
                 if let Some(e) = end {
                     let m = node_of[e];
                     cells.extend(cluster_path(m, e as u32, node_cells[m as usize], &node_of));
-                    push_edge(nid, m, cells, &mut out);
+                    if m == nid && split_loops && cells.len() >= 5 {
+                        self_loops.push((nid, cells));
+                    } else {
+                        push_edge(nid, m, cells, &mut out);
+                    }
                 }
             }
         }
+    }
+
+    for (nid, mut cells) in self_loops {
+        let mid = cells.len() / 2;
+        let id2 = nodes.len() as u32;
+        let mc = cells[mid];
+        nodes.push(MaNode {
+            pos: center(mc),
+            kind: NodeKind::Loop,
+        });
+        node_cells.push(mc);
+        node_of[mc as usize] = id2;
+        let second = cells[mid..].to_vec();
+        cells.truncate(mid + 1);
+        push_edge(nid, id2, cells, &mut out);
+        push_edge(id2, nid, second, &mut out);
     }
 
     // Closed chains with no node: one Loop node each.
@@ -1083,6 +1107,15 @@ pub(crate) mod tests {
             }
         }
         g
+    }
+
+    fn block_free(g: &mut Grid, c0: u32, r0: u32, c1: u32, r1: u32) {
+        for r in r0..=r1 {
+            for c in c0..=c1 {
+                let i = g.index(c, r);
+                g.blocked[i] = false;
+            }
+        }
     }
 
     pub(crate) fn block(g: &mut Grid, c0: u32, r0: u32, c1: u32, r1: u32) {
@@ -1361,6 +1394,12 @@ pub(crate) mod tests {
         let df = distance_transform(grid);
         let ma = medial_axis(grid, &df, params);
         check_invariants(grid, &ma);
+        if params.split_loops {
+            assert!(
+                ma.graph.edges.iter().all(|e| e.a != e.b),
+                "closed edge left"
+            );
+        }
         ma
     }
 
@@ -1557,6 +1596,26 @@ pub(crate) mod tests {
         let e = &ma.graph.edges[0];
         assert_eq!(e.a, e.b);
         assert_eq!(e.polyline.first(), e.polyline.last());
+    }
+
+    #[test]
+    fn a_loop_through_one_junction_is_split_too() {
+        // A pillar in a room with a long dead-end corridor: the loop around
+        // the pillar starts and ends at the corridor's junction.
+        let mut g = Grid::new_free(60, 32, 1.0, [0.0, 0.0]);
+        g.blocked.iter_mut().for_each(|b| *b = true);
+        block_free(&mut g, 1, 1, 30, 30);
+        block(&mut g, 11, 11, 20, 20);
+        block_free(&mut g, 31, 14, 58, 16);
+        let ma = run(&g, &MaParams::default());
+        assert_eq!(cycle_rank(&ma.graph), 1);
+        let one = MaParams {
+            split_loops: false,
+            ..MaParams::default()
+        };
+        let closed = run(&g, &one);
+        assert!(closed.graph.edges.iter().any(|e| e.a == e.b));
+        assert_eq!(ma.graph.edges.len(), closed.graph.edges.len() + 1);
     }
 
     #[test]

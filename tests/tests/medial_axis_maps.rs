@@ -133,6 +133,10 @@ fn check(name: &str, g: &Grid, ma: &MedialAxis, params: &MaParams) {
         x
     }
     for (ei, e) in graph.edges.iter().enumerate() {
+        assert_ne!(
+            e.a, e.b,
+            "{name}: edge {ei} is closed (loops are split by default)"
+        );
         let cells = &ma.edge_cells[ei];
         assert_eq!(
             cells[0], ma.node_cells[e.a as usize],
