@@ -149,6 +149,13 @@ fn success_usage_and_quiet() {
     let (code, help, _) = mtrc(&["render", "--help"]);
     assert_eq!(code, 0);
     assert!(help.contains("--layer") && help.contains("Examples:"));
+    // An output in a directory that does not exist is a usage error.
+    let (code, _, stderr) = mtrc(&["render", map.to_str().unwrap(), "-o", "/no/such/dir/x.png"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.starts_with("error: /no/such/dir/x.png: cannot write: "),
+        "{stderr}"
+    );
     // A missing input file is bad input too.
     let (code, _, stderr) = mtrc(&["render", "/no/such/map.map", "-o", out.to_str().unwrap()]);
     assert_eq!(code, 2, "{stderr}");

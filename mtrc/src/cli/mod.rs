@@ -166,10 +166,24 @@ pub fn bad_input(e: impl Into<anyhow::Error>) -> anyhow::Error {
     e.into().context(BadInput)
 }
 
-/// Writes an output file atomically; a failure names the file.
+/// Writes an output file atomically; a failure names the file. A path that
+/// cannot be written (missing directory, no permission, a directory in the
+/// way) is a usage error (exit status 2); anything else (disk full, I/O
+/// error) is exit status 1.
 pub fn write_output(path: &std::path::Path, bytes: &[u8]) -> anyhow::Result<()> {
-    mtrc::fsutil::write_atomic(path, bytes)
-        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
+    use std::io::ErrorKind as K;
+    mtrc::fsutil::write_atomic(path, bytes).map_err(|e| {
+        let usage = matches!(
+            e.kind(),
+            K::NotFound
+                | K::PermissionDenied
+                | K::IsADirectory
+                | K::NotADirectory
+                | K::InvalidInput
+        );
+        let err = anyhow::anyhow!("{}: cannot write: {e}", path.display());
+        if usage { bad_input(err) } else { err }
+    })
 }
 
 /// The message of an error chain without the [`BadInput`] marker and
