@@ -46,7 +46,8 @@
 //!    dead-end fork shrinks to a centred end instead of bending into one
 //!    corner), except that when every edge of a junction is such a spur the
 //!    longest stays, so no skeleton vanishes. Dead-end corridors (constant
-//!    clearance, `L` large) are kept.
+//!    clearance, `L` large) are kept, and so is a spur whose clearance dips
+//!    more than one cell below its end's (a room behind a door).
 //! 5. **Graph.** Skeleton cells with ≥ 3 skeleton 4-neighbours are junction
 //!    cells; 4-adjacent junction cells form one junction node (placed at its
 //!    cell of largest clearance), and a 2-neighbour cell between two
@@ -439,6 +440,17 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
             let end = if j == e.a { e.b } else { e.a };
             let r_j = work_df.dist2[ex.node_cells[j as usize] as usize].sqrt() * cs;
             let r_end = work_df.dist2[ex.node_cells[end as usize] as usize].sqrt() * cs;
+            // A spur that passes a bottleneck narrower than its end leads
+            // into a chamber (a room behind a door): never a spur to drop.
+            let r_min = ex.edge_cells[ei]
+                .iter()
+                .map(|&c| work_df.dist2[c as usize])
+                .fold(f64::INFINITY, f64::min)
+                .sqrt()
+                * cs;
+            if r_min < r_end - cs {
+                continue;
+            }
             if e.length < params.spur_factor * r_j + r_end
                 || e.length < params.spur_taper * (r_j - r_end)
             {
