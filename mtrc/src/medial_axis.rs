@@ -46,14 +46,18 @@
 //!    dead-end fork shrinks to a centred end instead of bending into one
 //!    corner), except that when every edge of a junction is such a spur the
 //!    longest stays, so no skeleton vanishes. Dead-end corridors (constant
-//!    clearance, `L` large) are kept.
+//!    clearance, `L` large) are kept, and so is a spur whose clearance dips
+//!    more than one cell below its end's (a room behind a door).
 //! 5. **Graph.** Skeleton cells with ≥ 3 skeleton 4-neighbours are junction
 //!    cells; 4-adjacent junction cells form one junction node (placed at its
 //!    cell of largest clearance), and a 2-neighbour cell between two
 //!    different junction nodes joins them (at most once per pair, so no loop
 //!    is lost); cells with one neighbour are end nodes; chains of
 //!    2-neighbour cells between nodes are edges; a closed chain with no node
-//!    becomes one edge from and to a [`NodeKind::Loop`] node. Each edge's
+//!    gets two [`NodeKind::Loop`] nodes half-way apart and becomes two open
+//!    edges ([`MaParams::split_loops`]; one closed edge on a single Loop node
+//!    when off), so that no cell sees its path across a seam at s = 0 = 1;
+//!    an edge that leaves a junction and returns to it is split the same way. Each edge's
 //!    cells form a 4-connected chain ([`MedialAxis::edge_cells`]); its
 //!    polyline runs through the centres of those cells with the corner cell
 //!    of each staircase step left out ([`MedialAxis::polyline_cells`]), so
@@ -103,6 +107,13 @@ pub struct MaParams {
     /// corner that the junction sees anyway. [Unit: dimensionless, ≥ 0;
     /// `spur_factor = spur_taper = 0` keeps every spur]
     pub spur_taper: f64,
+    /// Split a closed loop that has no junction into two edges between two
+    /// [`NodeKind::Loop`] nodes half-way apart (default `true`). A supporting
+    /// path is parameterized on [0, 1]; on one closed edge, a cell that sees
+    /// the part of the loop across the seam would see two pieces, [0, a] and
+    /// [b, 1], and could not join that MTR. `false` gives one closed edge
+    /// from and to a single Loop node.
+    pub split_loops: bool,
 }
 
 impl Default for MaParams {
@@ -130,6 +141,7 @@ impl MaParams {
             min_obstacle: lambda,
             spur_factor: 1.0,
             spur_taper: 1.5,
+            split_loops: true,
         }
     }
 
@@ -169,6 +181,7 @@ impl MaParams {
             } else {
                 1.5
             },
+            split_loops: self.split_loops,
         }
     }
 }
@@ -401,7 +414,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
     remove_isolated(&mut skel, dims);
 
     // Step 4: spur pruning, then the final graph.
-    let mut ex = extract(grid, dims, &skel, &work_df);
+    let mut ex = extract(grid, dims, &skel, &work_df, params.split_loops);
     let spur_key: Vec<u64> = work_df.dist2.iter().map(|&d| d as u64 + 1).collect();
     for _round in 0..64 {
         if params.spur_factor <= 0.0 && params.spur_taper <= 0.0 {
@@ -427,6 +440,17 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
             let end = if j == e.a { e.b } else { e.a };
             let r_j = work_df.dist2[ex.node_cells[j as usize] as usize].sqrt() * cs;
             let r_end = work_df.dist2[ex.node_cells[end as usize] as usize].sqrt() * cs;
+            // A spur that passes a bottleneck narrower than its end leads
+            // into a chamber (a room behind a door): never a spur to drop.
+            let r_min = ex.edge_cells[ei]
+                .iter()
+                .map(|&c| work_df.dist2[c as usize])
+                .fold(f64::INFINITY, f64::min)
+                .sqrt()
+                * cs;
+            if r_min < r_end - cs {
+                continue;
+            }
             if e.length < params.spur_factor * r_j + r_end
                 || e.length < params.spur_taper * (r_j - r_end)
             {
@@ -458,7 +482,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
         }
         thin(&mut skel, dims, &spur_key, None, true, &simple);
         remove_isolated(&mut skel, dims);
-        ex = extract(grid, dims, &skel, &work_df);
+        ex = extract(grid, dims, &skel, &work_df, params.split_loops);
     }
 
     MedialAxis {
@@ -631,13 +655,16 @@ fn thin(
         levels.dedup();
         (Vec::new(), levels)
     };
-    let level_of = |i: usize| {
-        if dense {
-            rank[key[i] as usize] as usize
-        } else {
-            levels.partition_point(|&k| k < key[i])
-        }
-    };
+    // Level of every foreground cell, once (cells only ever leave `fg`).
+    let lvl: Vec<u32> = (0..n)
+        .map(|i| match (fg[i], dense) {
+            (false, _) => 0,
+            (true, true) => rank[key[i] as usize],
+            (true, false) => levels.partition_point(|&k| k < key[i]) as u32,
+        })
+        .collect();
+    drop(rank);
+    let level_of = |i: usize| lvl[i] as usize;
     let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); levels.len()];
     let mut inq = vec![false; n];
     for i in 0..n {
@@ -713,7 +740,13 @@ struct Extracted {
 }
 
 /// Step 5: graph of the skeleton (see the module docs).
-fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted {
+fn extract(
+    grid: &Grid,
+    d: Dims,
+    skel: &[bool],
+    df: &DistanceField,
+    split_loops: bool,
+) -> Extracted {
     let n = d.w * d.h;
     let deg: Vec<u8> = (0..n)
         .map(|i| {
@@ -881,6 +914,9 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
         out.polyline_cells.push(vcells);
     };
 
+    // Edges that leave a node and come back to it (a loop through one
+    // junction), split below like loops without a junction.
+    let mut self_loops: Vec<(u32, Vec<u32>)> = Vec::new();
     for nid in 0..nodes.len() as u32 {
         let rep = node_cells[nid as usize];
         for &u in &clusters[nid as usize] {
@@ -927,10 +963,30 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
                 if let Some(e) = end {
                     let m = node_of[e];
                     cells.extend(cluster_path(m, e as u32, node_cells[m as usize], &node_of));
-                    push_edge(nid, m, cells, &mut out);
+                    if m == nid && split_loops && cells.len() >= 5 {
+                        self_loops.push((nid, cells));
+                    } else {
+                        push_edge(nid, m, cells, &mut out);
+                    }
                 }
             }
         }
+    }
+
+    for (nid, mut cells) in self_loops {
+        let mid = cells.len() / 2;
+        let id2 = nodes.len() as u32;
+        let mc = cells[mid];
+        nodes.push(MaNode {
+            pos: center(mc),
+            kind: NodeKind::Loop,
+        });
+        node_cells.push(mc);
+        node_of[mc as usize] = id2;
+        let second = cells[mid..].to_vec();
+        cells.truncate(mid + 1);
+        push_edge(nid, id2, cells, &mut out);
+        push_edge(id2, nid, second, &mut out);
     }
 
     // Closed chains with no node: one Loop node each.
@@ -970,7 +1026,24 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
         }
         if closed {
             cells.push(s as u32);
-            push_edge(id, id, cells, &mut out);
+            if split_loops && cells.len() >= 5 {
+                // Two Loop nodes half-way apart, two open edges.
+                let mid = cells.len() / 2;
+                let id2 = nodes.len() as u32;
+                let mc = cells[mid];
+                nodes.push(MaNode {
+                    pos: center(mc),
+                    kind: NodeKind::Loop,
+                });
+                node_cells.push(mc);
+                node_of[mc as usize] = id2;
+                let second = cells[mid..].to_vec();
+                cells.truncate(mid + 1);
+                push_edge(id, id2, cells, &mut out);
+                push_edge(id2, id, second, &mut out);
+            } else {
+                push_edge(id, id, cells, &mut out);
+            }
         }
     }
 
@@ -1046,6 +1119,15 @@ pub(crate) mod tests {
             }
         }
         g
+    }
+
+    fn block_free(g: &mut Grid, c0: u32, r0: u32, c1: u32, r1: u32) {
+        for r in r0..=r1 {
+            for c in c0..=c1 {
+                let i = g.index(c, r);
+                g.blocked[i] = false;
+            }
+        }
     }
 
     pub(crate) fn block(g: &mut Grid, c0: u32, r0: u32, c1: u32, r1: u32) {
@@ -1324,6 +1406,12 @@ pub(crate) mod tests {
         let df = distance_transform(grid);
         let ma = medial_axis(grid, &df, params);
         check_invariants(grid, &ma);
+        if params.split_loops {
+            assert!(
+                ma.graph.edges.iter().all(|e| e.a != e.b),
+                "closed edge left"
+            );
+        }
         ma
     }
 
@@ -1496,6 +1584,53 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn a_pure_loop_is_split_in_two_open_edges() {
+        // Square room, square pillar: the corner spurs taper and go, leaving
+        // a loop with no junction.
+        let mut g = room(32, 32);
+        block(&mut g, 11, 11, 20, 20);
+        let ma = run(&g, &MaParams::default());
+        assert_eq!(cycle_rank(&ma.graph), 1);
+        assert_eq!(ma.graph.nodes.len(), 2, "{:?}", ma.graph.nodes);
+        assert!(ma.graph.nodes.iter().all(|n| n.kind == NodeKind::Loop));
+        assert_eq!(ma.graph.edges.len(), 2);
+        assert!(ma.graph.edges.iter().all(|e| e.a != e.b));
+        // The halves have about equal length.
+        let (l0, l1) = (ma.graph.edges[0].length, ma.graph.edges[1].length);
+        assert!((l0 - l1).abs() <= 2.0, "{l0} vs {l1}");
+        let one = MaParams {
+            split_loops: false,
+            ..MaParams::default()
+        };
+        let ma = run(&g, &one);
+        assert_eq!(ma.graph.nodes.len(), 1);
+        assert_eq!(ma.graph.edges.len(), 1);
+        let e = &ma.graph.edges[0];
+        assert_eq!(e.a, e.b);
+        assert_eq!(e.polyline.first(), e.polyline.last());
+    }
+
+    #[test]
+    fn a_loop_through_one_junction_is_split_too() {
+        // A pillar in a room with a long dead-end corridor: the loop around
+        // the pillar starts and ends at the corridor's junction.
+        let mut g = Grid::new_free(60, 32, 1.0, [0.0, 0.0]);
+        g.blocked.iter_mut().for_each(|b| *b = true);
+        block_free(&mut g, 1, 1, 30, 30);
+        block(&mut g, 11, 11, 20, 20);
+        block_free(&mut g, 31, 14, 58, 16);
+        let ma = run(&g, &MaParams::default());
+        assert_eq!(cycle_rank(&ma.graph), 1);
+        let one = MaParams {
+            split_loops: false,
+            ..MaParams::default()
+        };
+        let closed = run(&g, &one);
+        assert!(closed.graph.edges.iter().any(|e| e.a == e.b));
+        assert_eq!(ma.graph.edges.len(), closed.graph.edges.len() + 1);
+    }
+
+    #[test]
     fn separate_rooms_give_separate_components() {
         let mut g = room(60, 30);
         block(&mut g, 30, 0, 31, 29); // a full wall
@@ -1547,6 +1682,7 @@ pub(crate) mod tests {
             min_obstacle: -1.0,
             spur_factor: f64::INFINITY,
             spur_taper: -0.5,
+            split_loops: true,
         };
         assert!(bad.validate().is_err());
         assert_eq!(medial_axis(&g, &df, &bad), medial_axis(&g, &df, &p));
