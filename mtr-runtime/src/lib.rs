@@ -1,2 +1,5 @@
 //! The MTR runtime.
 #![no_std]
+
+pub mod chain;
+pub mod lp;
