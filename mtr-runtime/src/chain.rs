@@ -21,6 +21,9 @@
 //! exactly in one pass). The backward pass `u_k = hi_k`,
 //! `u_i = min(hi_i, u_{i+1} + d)` is that greatest element (and the mirror
 //! image for Backward). Never panics; NaN input gives `k = 0`.
+// `!(a <= b)` is deliberate: it also rejects NaN. Index loops walk
+// parallel fixed arrays.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 /// Gap below which two touching intervals count as meeting (round-off).
 pub const EPS: f64 = 1e-9;

@@ -7,12 +7,24 @@
 //!   overlapping MTRs).
 //! * [`MtrMap::line_of_sight`] (module [`los`]): the grid visibility rule,
 //!   exact in fixed-point integers.
+//! * The planner (module [`planner`], re-exported here): the camera model
+//!   ([`camera`]: [`View`], [`CameraPose`], [`sees`]), target prediction
+//!   ([`predict`]), ghost targets ([`ghost`]), the bounded-variable simplex
+//!   ([`lp`]) and the exact chain pass ([`chain`]) for the canonical
+//!   following problem, and the bounded off-path route ([`route`]).
 #![no_std]
 
+pub mod camera;
 pub mod chain;
+pub mod ghost;
 pub mod los;
 pub mod lp;
 pub mod map;
+pub mod planner;
+pub mod predict;
+pub mod route;
 
+pub use camera::{CameraPose, View, sees};
 pub use map::{Entries, Entry, MtrMap};
 pub use mtr_format::{Check, LoadError};
+pub use planner::{Planner, PlannerConfig, Status, StepOutput, TargetObs};

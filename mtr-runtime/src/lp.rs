@@ -37,6 +37,9 @@
 //! Memory: `Lp<M, N>` holds `M·(N + M)` f64 for the tableau plus `O(N + M)`
 //! bookkeeping, all inline; `M` is the most rows, `N` the most structural
 //! variables. Same input → same bits out (no randomness, fixed loop order).
+// `!(a <= b)` is deliberate: it also rejects NaN. Index loops walk
+// parallel fixed arrays.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 /// Outcome of [`Lp::solve`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

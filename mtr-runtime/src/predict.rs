@@ -1,0 +1,70 @@
+//! Target prediction over the horizon.
+//!
+//! **In:** a target's position and velocity, the map, Δt and v_T^max.
+//! **Out:** its position one step later. The model is constant velocity,
+//! with the speed clipped to v_T^max, kept in free space: the step is taken
+//! in sub-steps of at most half a cell; a sub-step that would enter a
+//! blocked (or off-map) cell slides along the obstacle (keeps only the x or
+//! only the y component, whichever stays free, x first) and the velocity
+//! loses the blocked component; if neither is free the target stops.
+//! Targets therefore never tunnel through walls and never leave free space
+//! once in it. Deterministic, no panics (non-finite velocity counts as 0).
+// `!(a <= b)` is deliberate: it also rejects NaN. Index loops walk
+// parallel fixed arrays.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
+use crate::map::MtrMap;
+
+/// Velocity `v` with its length clipped to `vmax` (NaN / inf → 0).
+pub fn clip_speed(v: [f32; 2], vmax: f32) -> [f32; 2] {
+    if !(v[0].is_finite() && v[1].is_finite() && vmax > 0.0) {
+        return [0.0, 0.0];
+    }
+    let s2 = v[0] * v[0] + v[1] * v[1];
+    if s2 > vmax * vmax {
+        let k = vmax / libm::sqrtf(s2);
+        [v[0] * k, v[1] * k]
+    } else {
+        v
+    }
+}
+
+fn free_at(map: &MtrMap, p: [f32; 2]) -> bool {
+    map.cell_at(p).is_some_and(|c| map.is_free(c))
+}
+
+/// One prediction step: returns the new position and velocity.
+pub fn advance(map: &MtrMap, p: [f32; 2], v: [f32; 2], dt: f32) -> ([f32; 2], [f32; 2]) {
+    let mut v = v;
+    let mut p = p;
+    let cs = map.cell_size();
+    let dx = v[0] * dt;
+    let dy = v[1] * dt;
+    let len = libm::sqrtf(dx * dx + dy * dy);
+    if !(len > 0.0) || !(cs > 0.0) {
+        return (p, [0.0, 0.0]);
+    }
+    let subs = libm::ceilf(len / (0.5 * cs)).clamp(1.0, 16.0);
+    let h = dt / subs;
+    let mut k = 0.0;
+    while k < subs {
+        k += 1.0;
+        let q = [p[0] + v[0] * h, p[1] + v[1] * h];
+        if free_at(map, q) {
+            p = q;
+            continue;
+        }
+        let qx = [p[0] + v[0] * h, p[1]];
+        let qy = [p[0], p[1] + v[1] * h];
+        if v[0] != 0.0 && free_at(map, qx) {
+            p = qx;
+            v = [v[0], 0.0];
+        } else if v[1] != 0.0 && free_at(map, qy) {
+            p = qy;
+            v = [0.0, v[1]];
+        } else {
+            return (p, [0.0, 0.0]);
+        }
+    }
+    (p, v)
+}

@@ -1,0 +1,261 @@
+//! A bounded, allocation-free route through free space, for bringing the
+//! camera onto a supporting path (at start, or after losing the group).
+//!
+//! **In:** start and goal points. **Out:** the next waypoint to head for.
+//! When the goal is in line of sight the waypoint is the goal. Otherwise an
+//! A* search over the 8-connected free cells (a diagonal move needs both
+//! side cells free), with at most [`ROUTE_NODES`] nodes held in fixed
+//! arrays (a node table with open addressing and a binary heap), runs from
+//! the start cell; if the goal cell is not reached within that budget, the
+//! expanded node closest to the goal (by straight-line distance) stands in
+//! for it. The waypoint is the farthest cell centre along the found path
+//! (checked from its far end, at most 64 checks) that the start sees, so
+//! the camera cuts corners where it can. Deterministic: ties in the heap
+//! are broken by insertion order. O(ROUTE_NODES · log ROUTE_NODES).
+// `!(a <= b)` is deliberate: it also rejects NaN. Index loops walk
+// parallel fixed arrays.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
+use crate::map::MtrMap;
+
+/// Most search nodes. Memory ≈ 16 B per node + 4 B per table slot.
+pub const ROUTE_NODES: usize = 1024;
+const TABLE: usize = 2 * ROUTE_NODES;
+const NONE: u32 = u32::MAX;
+
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    cell: u32,
+    parent: u32,
+    g: f32,
+    closed: bool,
+}
+
+/// Fixed working memory of the route search.
+#[derive(Clone, Debug)]
+pub struct Router {
+    nodes: [Node; ROUTE_NODES],
+    n: usize,
+    table: [u32; TABLE],
+    heap: [(f32, u32, u32); ROUTE_NODES],
+    heap_len: usize,
+    seq: u32,
+}
+
+impl Default for Router {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Router {
+    /// Empty router.
+    pub const fn new() -> Self {
+        Router {
+            nodes: [Node {
+                cell: NONE,
+                parent: NONE,
+                g: 0.0,
+                closed: false,
+            }; ROUTE_NODES],
+            n: 0,
+            table: [NONE; TABLE],
+            heap: [(0.0, 0, 0); ROUTE_NODES],
+            heap_len: 0,
+            seq: 0,
+        }
+    }
+
+    fn slot(&self, cell: u32) -> usize {
+        let mut i = (cell.wrapping_mul(0x9E37_79B1) as usize) % TABLE;
+        for _ in 0..TABLE {
+            let k = self.table[i];
+            if k == NONE || self.nodes[k as usize].cell == cell {
+                return i;
+            }
+            i = (i + 1) % TABLE;
+        }
+        i
+    }
+
+    fn push(&mut self, f: f32, node: u32) {
+        if self.heap_len >= ROUTE_NODES {
+            return;
+        }
+        self.seq = self.seq.wrapping_add(1);
+        let mut i = self.heap_len;
+        self.heap[i] = (f, self.seq, node);
+        self.heap_len += 1;
+        while i > 0 {
+            let p = (i - 1) / 2;
+            if less(self.heap[i], self.heap[p]) {
+                self.heap.swap(i, p);
+                i = p;
+            } else {
+                break;
+            }
+        }
+    }
+
+    fn pop(&mut self) -> Option<u32> {
+        if self.heap_len == 0 {
+            return None;
+        }
+        let top = self.heap[0].2;
+        self.heap_len -= 1;
+        self.heap[0] = self.heap[self.heap_len];
+        let mut i = 0;
+        loop {
+            let (l, r) = (2 * i + 1, 2 * i + 2);
+            let mut m = i;
+            if l < self.heap_len && less(self.heap[l], self.heap[m]) {
+                m = l;
+            }
+            if r < self.heap_len && less(self.heap[r], self.heap[m]) {
+                m = r;
+            }
+            if m == i {
+                break;
+            }
+            self.heap.swap(i, m);
+            i = m;
+        }
+        Some(top)
+    }
+
+    /// The next waypoint from `start` toward `goal`; `None` when `start` is
+    /// not in a free cell or nothing is reachable.
+    pub fn next_waypoint(
+        &mut self,
+        map: &MtrMap,
+        start: [f32; 2],
+        goal: [f32; 2],
+    ) -> Option<[f32; 2]> {
+        if map.line_of_sight(start, goal) {
+            return Some(goal);
+        }
+        let sc = map.cell_at(start).filter(|&c| map.is_free(c))?;
+        let gc = map.cell_at(goal);
+        let w = map.width() as i64;
+        let hgt = map.height() as i64;
+        let gp = goal;
+        let hdist = |p: [f32; 2]| {
+            let (dx, dy) = (p[0] - gp[0], p[1] - gp[1]);
+            libm::sqrtf(dx * dx + dy * dy)
+        };
+        self.table = [NONE; TABLE];
+        self.n = 0;
+        self.heap_len = 0;
+        self.seq = 0;
+        self.nodes[0] = Node {
+            cell: sc,
+            parent: NONE,
+            g: 0.0,
+            closed: false,
+        };
+        self.n = 1;
+        let s0 = self.slot(sc);
+        self.table[s0] = 0;
+        self.push(hdist(map.cell_center(sc)), 0);
+        let cs = map.cell_size();
+        let mut best = 0u32;
+        let mut best_h = f32::INFINITY;
+        while let Some(k) = self.pop() {
+            let node = self.nodes[k as usize];
+            if node.closed {
+                continue;
+            }
+            self.nodes[k as usize].closed = true;
+            let hp = hdist(map.cell_center(node.cell));
+            if hp < best_h {
+                best_h = hp;
+                best = k;
+            }
+            if Some(node.cell) == gc {
+                best = k;
+                break;
+            }
+            let (cx, cy) = ((node.cell as i64) % w, (node.cell as i64) / w);
+            for (dx, dy) in [
+                (1i64, 0i64),
+                (-1, 0),
+                (0, 1),
+                (0, -1),
+                (1, 1),
+                (1, -1),
+                (-1, 1),
+                (-1, -1),
+            ] {
+                let (nx, ny) = (cx + dx, cy + dy);
+                if nx < 0 || ny < 0 || nx >= w || ny >= hgt {
+                    continue;
+                }
+                let nc = (ny * w + nx) as u32;
+                if !map.is_free(nc) {
+                    continue;
+                }
+                if dx != 0 && dy != 0 {
+                    let a = (cy * w + nx) as u32;
+                    let b = (ny * w + cx) as u32;
+                    if !map.is_free(a) || !map.is_free(b) {
+                        continue;
+                    }
+                }
+                let step = if dx != 0 && dy != 0 {
+                    core::f32::consts::SQRT_2 * cs
+                } else {
+                    cs
+                };
+                let g = node.g + step;
+                let sl = self.slot(nc);
+                let existing = self.table[sl];
+                if existing != NONE {
+                    let e = &mut self.nodes[existing as usize];
+                    if e.closed || e.g <= g {
+                        continue;
+                    }
+                    e.g = g;
+                    e.parent = k;
+                    self.push(g + hdist(map.cell_center(nc)), existing);
+                    continue;
+                }
+                if self.n >= ROUTE_NODES {
+                    continue;
+                }
+                let id = self.n as u32;
+                self.nodes[self.n] = Node {
+                    cell: nc,
+                    parent: k,
+                    g,
+                    closed: false,
+                };
+                self.n += 1;
+                self.table[sl] = id;
+                self.push(g + hdist(map.cell_center(nc)), id);
+            }
+        }
+        if best == 0 {
+            return None;
+        }
+        // Walk back from `best`; the farthest path cell seen from `start` wins.
+        let mut k = best;
+        let mut checks = 0;
+        let mut first_step = best;
+        while k != NONE && k != 0 {
+            let p = map.cell_center(self.nodes[k as usize].cell);
+            if checks < 64 {
+                checks += 1;
+                if map.line_of_sight(start, p) {
+                    return Some(p);
+                }
+            }
+            first_step = k;
+            k = self.nodes[k as usize].parent;
+        }
+        Some(map.cell_center(self.nodes[first_step as usize].cell))
+    }
+}
+
+fn less(a: (f32, u32, u32), b: (f32, u32, u32)) -> bool {
+    a.0 < b.0 || (a.0 == b.0 && a.1 < b.1)
+}
