@@ -243,6 +243,9 @@ pub struct Planner<'m, const N: usize, const H: usize> {
     last_anchor: Option<[f32; 2]>,
     last_vel: [f32; 2],
     last_spread: f32,
+    /// Foot parameter and unit tangent of the group's centroid on the current path.
+    group_foot: f32,
+    group_tau: [f32; 2],
 }
 
 impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
@@ -309,6 +312,8 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
             last_anchor: None,
             last_vel: [0.0; 2],
             last_spread: 0.0,
+            group_foot: 0.0,
+            group_tau: [1.0, 0.0],
         }
     }
 
@@ -647,19 +652,74 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
     }
 
     /// The n·h lookups: intervals of every target at every step per slot.
+    ///
+    /// Range clipping: an MTR interval only says "in line of sight"; in an
+    /// open room it is the whole path, although most of it is beyond
+    /// `r_far`. So each interval is clipped to the path parameters within
+    /// range of the target, estimated by linearising the path at the foot
+    /// of the group's centroid (one `path_param` per slot and frame): with
+    /// `P` the foot point, `τ` the unit tangent there, a target at `q` has
+    /// foot `f ≈ f_P + (q − P)·τ / |π|` and perpendicular distance
+    /// `e = |(q − P) × τ|`, and the clip is `f ± 0.9·√(r_far² − e²) / |π|`.
+    /// If the clip empties the interval (a bad linearisation on a bent
+    /// path) the unclipped interval is kept. O(1) per entry.
     fn lookup_intervals(&mut self) {
         let (n, h, ns) = (self.n, self.h, self.n_slots);
+        let mut lin = [(0.0f32, [0.0f32; 2], [1.0f32, 0.0f32], 1.0f32); SLOTS];
+        let mut c0 = [0.0f32; 2];
+        for k in 0..n {
+            c0[0] += self.pos[k][0] / n as f32;
+            c0[1] += self.pos[k][1] / n as f32;
+        }
+        let rf = self.cfg.view.r_far;
         for c in 0..ns {
+            let m = self.slot_mtr[c];
+            let len = self.map.path_length(m);
+            let f = self.map.path_param(m, c0);
+            let p = self.map.path_point(m, f);
+            let eps = if len > 0.0 {
+                (self.map.cell_size() / len).min(0.5)
+            } else {
+                0.5
+            };
+            let a = self.map.path_point(m, f - eps);
+            let b = self.map.path_point(m, f + eps);
+            let (tx, ty) = (b[0] - a[0], b[1] - a[1]);
+            let tl = libm::sqrtf(tx * tx + ty * ty);
+            let tau = if tl > 0.0 {
+                [tx / tl, ty / tl]
+            } else {
+                [1.0, 0.0]
+            };
+            lin[c] = (f, p, tau, if len > 0.0 { len } else { 1.0 });
             for i in 0..h {
                 self.iv[c][i][..n].fill(EMPTY);
             }
         }
+        self.group_foot = lin[0].0;
+        self.group_tau = lin[0].2;
         for k in 0..n {
             for i in 0..h {
-                for e in self.map.entries(self.cells[k][i]) {
+                let cell = self.cells[k][i];
+                let mut q = [f32::NAN; 2];
+                for e in self.map.entries(cell) {
                     for c in 0..ns {
                         if self.slot_mtr[c] == e.mtr {
-                            self.iv[c][i][k] = (e.s, e.t);
+                            if q[0].is_nan() {
+                                q = self.map.cell_center(cell);
+                            }
+                            let (f, p, tau, len) = lin[c];
+                            let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+                            let foot = f + (dx * tau[0] + dy * tau[1]) / len;
+                            let perp = dx * tau[1] - dy * tau[0];
+                            let r2 = rf * rf - perp * perp;
+                            let rho = if r2 > 0.0 {
+                                0.9 * libm::sqrtf(r2) / len
+                            } else {
+                                0.0
+                            };
+                            let (s, t) = (e.s.max(foot - rho), e.t.min(foot + rho));
+                            self.iv[c][i][k] = if s <= t { (s, t) } else { (e.s, e.t) };
                         }
                     }
                 }
@@ -794,12 +854,30 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
         if k0 < self.h {
             status.insert(Status::HORIZON_REDUCED);
         }
+        // Direction: the group's mean velocity along the path's tangent at
+        // its foot; when that is small (standing group), toward the last
+        // chosen sub-interval; a flip needs a clear signal (hysteresis).
+        let mut gv = [0.0f32; 2];
+        for k in 0..self.n {
+            gv[0] += self.vel[k][0] / self.n as f32;
+            gv[1] += self.vel[k][1] / self.n as f32;
+        }
+        let along = gv[0] * self.group_tau[0] + gv[1] * self.group_tau[1];
         let last = self.sub[0][k0 - 1];
-        let dir = if 0.5 * (last.0 + last.1) >= x0 {
+        let toward = 0.5 * (last.0 + last.1) - x0;
+        let thresh = 0.1 * self.cfg.target_speed;
+        let dir = if along > thresh {
+            Direction::Forward
+        } else if along < -thresh {
+            Direction::Backward
+        } else if self.plan_mtr == mtr && toward.abs() < 2.0 * d {
+            self.plan_dir
+        } else if toward >= 0.0 {
             Direction::Forward
         } else {
             Direction::Backward
         };
+        self.keep_margin(x0, k0, d, dir);
         if !self.lazy_ok(mtr, x0, k0, d, dir) {
             self.solve(mtr, x0, k0, d, dir, status);
             status.insert(Status::REPLANNED);
@@ -809,6 +887,38 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
         self.mode = Mode::OnPath { mtr, x: x1 };
         self.pose.pos = self.plan_pts[0];
         score0
+    }
+
+    /// Margin: the objective pushes the camera to the leading end of each
+    /// sub-interval, right where visibility ends; a target that deviates a
+    /// little from its prediction is then lost. So each sub-interval's
+    /// leading quarter is cut off (Forward: `[s, s + 0.75(t − s)]`), when the
+    /// chain stays feasible with the cut (checked exactly by the O(h) pass);
+    /// otherwise the full sub-intervals are kept.
+    fn keep_margin(&mut self, x0: f32, k: usize, d: f32, dir: Direction) {
+        for i in 0..k {
+            let (s, t) = self.sub[0][i];
+            let cut = 0.25 * (t - s);
+            let (a, b) = if dir == Direction::Forward {
+                (s, t - cut)
+            } else {
+                (s + cut, t)
+            };
+            self.chain_iv[i] = (a as f64, b as f64);
+        }
+        let ok = solve_chain(
+            x0 as f64,
+            &self.chain_iv[..k],
+            d as f64,
+            dir,
+            &mut self.chain_out[..k],
+        ) == k;
+        if ok {
+            for i in 0..k {
+                let (a, b) = self.chain_iv[i];
+                self.sub[0][i] = (a as f32, b as f32);
+            }
+        }
     }
 
     /// Keep the previous plan if, shifted by one step and extended by one,
