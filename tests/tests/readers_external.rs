@@ -1,5 +1,5 @@
-//! Every file of a supported format in the shared external map set reads
-//! without error, and the `.mesh` files give a clear "unsupported" error.
+//! Every file in the shared external map set reads without error (all its
+//! formats are supported) and renders.
 //! Runs only where `../shared/maps/external` (or `$MTR_EXTERNAL_MAPS`) exists;
 //! the project's own copies in `maps/external/` are checked by
 //! `readers_bundled.rs` unconditionally.
@@ -17,6 +17,42 @@ fn external_dir() -> Option<PathBuf> {
     candidates.into_iter().flatten().find(|p| p.is_dir())
 }
 
+/// Draws the map layer small: the cell image shows both free and blocked
+/// cells in the legend's colours, and the PNG encodes.
+fn render_smoke(m: &mtrc::map::Map) {
+    use mtrc::render::canvas::Shape;
+    use mtrc::render::{RenderOptions, Scene, render};
+    let scene = Scene {
+        name: &m.name,
+        grid: &m.grid,
+        polygons: m.polygons.as_ref(),
+        graph: None,
+        mtrs: &[],
+    };
+    let c = render(
+        &scene,
+        &RenderOptions {
+            max_px: 200,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let cells = c
+        .shapes
+        .iter()
+        .find_map(|s| match s {
+            Shape::Image { pixels, .. } => Some(pixels),
+            _ => None,
+        })
+        .expect("a cell image");
+    let white = cells
+        .iter()
+        .filter(|p| (p.0, p.1, p.2) == (255, 255, 255))
+        .count();
+    assert_eq!(white, m.grid.free_count(), "{}", m.name);
+    assert!(c.to_png().starts_with(b"\x89PNG"), "{}", m.name);
+}
+
 #[test]
 fn every_external_map_reads() {
     let Some(dir) = external_dir() else {
@@ -32,7 +68,6 @@ fn every_external_map_reads() {
     files.sort();
     let mut read = 0;
     for f in &files {
-        let ext = f.extension().and_then(|e| e.to_str()).unwrap_or("");
         let mut r = read_map(f, &ReadOptions::default());
         if let Err(mtrc::error::ReadError::TooLarge { .. }) = r {
             // random-300.poly spans 100000 units: read it at a coarser cell size.
@@ -44,29 +79,24 @@ fn every_external_map_reads() {
                 },
             );
         }
-        match ext {
-            "mesh" => {
-                let e = r.expect_err("mesh is unsupported").to_string();
-                assert!(e.contains("unsupported format"), "{e}");
-            }
-            _ => {
-                let m = r.unwrap_or_else(|e| panic!("{e}"));
-                assert!(m.grid.free_count() > 0, "{}: no free cell", f.display());
-                assert!(
-                    m.grid.free_count() < m.grid.len(),
-                    "{}: no blocked cell",
-                    f.display()
-                );
-                read += 1;
-            }
-        }
+        let m = r.unwrap_or_else(|e| panic!("{e}"));
+        assert!(m.grid.free_count() > 0, "{}: no free cell", f.display());
+        assert!(
+            m.grid.free_count() < m.grid.len(),
+            "{}: no blocked cell",
+            f.display()
+        );
+        render_smoke(&m);
+        read += 1;
     }
-    assert!(read >= 30, "read only {read} files");
+    assert_eq!(read, files.len());
+    assert!(read >= 39, "read only {read} files");
 }
 
-/// The Polyanya polygonisation of DAO `arena` rasterizes back to the Moving
-/// AI grid it came from (with the rule's "edges on grid lines block
-/// nothing"), an end-to-end check of the rasterizer on real data.
+/// The Polyanya polygonisation and both navmeshes of DAO `arena` rasterize
+/// back to the Moving AI grid they came from (with the rule's "edges on grid
+/// lines block nothing"), an end-to-end check of the rasterizer and the
+/// mesh reader on real data.
 #[test]
 fn polygonised_arena_rasterizes_to_the_original_grid() {
     let Some(dir) = external_dir() else {
