@@ -185,6 +185,7 @@ fn cells_entries_overlaps() {
 /// whose width is not a multiple of 64, an entry per free cell whose
 /// values encode the cell, every cell checked.
 #[test]
+#[allow(clippy::needless_range_loop)] // indices are cell ids, used for two arrays
 fn entries_of_every_cell_on_random_occupancy() {
     for (w, h, seed) in [(70u32, 9u32, 1u64), (64, 3, 2), (1, 130, 3), (129, 2, 4)] {
         let n = (w * h) as usize;
