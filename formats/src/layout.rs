@@ -32,41 +32,41 @@ pub const QUANT: u32 = 65535;
 /// arithmetic inside `i64`, see the runtime).
 pub const MAX_SIDE: u32 = 1 << 16;
 
-/// Header flag: entries store the MTR id as `u32` (8-byte entries) instead
-/// of `u16` (6-byte entries).
-pub const FLAG_WIDE_IDS: u32 = 1 << 0;
 /// Header flag: per-cell deltas are `u16` instead of `u8`.
-pub const FLAG_WIDE_DELTAS: u32 = 1 << 1;
+pub const FLAG_WIDE_DELTAS: u32 = 1 << 0;
 /// All flags defined in version 1; any other bit set is an error.
-pub const KNOWN_FLAGS: u32 = FLAG_WIDE_IDS | FLAG_WIDE_DELTAS;
+pub const KNOWN_FLAGS: u32 = FLAG_WIDE_DELTAS;
 
 /// Section kinds, in the order they must appear in the section table and in
 /// the file.
 pub mod kind {
     /// Occupancy bitmap, 1 bit per cell, 1 = blocked.
     pub const OCCUPANCY: u32 = 1;
-    /// Per-block entry offsets, `u32` each.
-    pub const BLOCK_OFFSETS: u32 = 2;
-    /// Per-cell offset deltas inside the block, `u8` or `u16`.
-    pub const CELL_DELTAS: u32 = 3;
-    /// Interval entries `(mtr, s, t)`.
-    pub const ENTRIES: u32 = 4;
+    /// Free-cell rank per 64-cell word of the occupancy, `u32` each.
+    pub const FREE_RANK: u32 = 2;
+    /// Per-block entry byte offsets (blocks of free cells), `u32` each.
+    pub const BLOCK_OFFSETS: u32 = 3;
+    /// Per-free-cell offset deltas inside the block, `u8` or `u16`.
+    pub const CELL_DELTAS: u32 = 4;
+    /// Interval entry streams.
+    pub const ENTRIES: u32 = 5;
     /// MTR table, [`super::MtrRecord`] each.
-    pub const MTRS: u32 = 5;
+    pub const MTRS: u32 = 6;
     /// Supporting-path vertices, `(x, y)` as two `f32`.
-    pub const VERTICES: u32 = 6;
+    pub const VERTICES: u32 = 7;
     /// Cumulative arc length at each vertex, `f32`.
-    pub const CUM_LENGTHS: u32 = 7;
+    pub const CUM_LENGTHS: u32 = 8;
     /// Overlap lists, `u32` MTR ids.
-    pub const OVERLAPS: u32 = 8;
+    pub const OVERLAPS: u32 = 9;
     /// The map name, UTF-8.
-    pub const NAME: u32 = 9;
+    pub const NAME: u32 = 10;
     /// Number of section kinds; every file has each exactly once.
-    pub const COUNT: u32 = 9;
+    pub const COUNT: u32 = 10;
     /// A short name for messages.
     pub const fn name(kind: u32) -> &'static str {
         match kind {
             OCCUPANCY => "occupancy",
+            FREE_RANK => "free rank",
             BLOCK_OFFSETS => "block offsets",
             CELL_DELTAS => "cell deltas",
             ENTRIES => "entries",
@@ -121,10 +121,12 @@ pub struct Header {
     pub vertex_count: U32,
     /// Number of overlap-list items `O` over all MTRs. Offset 80.
     pub overlap_count: U32,
-    /// log2 of cells per offset block `B`, 0..=8. Offset 84.
+    /// log2 of free cells per offset block `B`, 0..=8. Offset 84.
     pub block_shift: U32,
-    /// Zero. Offset 88.
-    pub reserved: [U32; 2],
+    /// Number of free cells `F`. Offset 88.
+    pub free_count: U32,
+    /// Zero. Offset 92.
+    pub reserved: U32,
 }
 
 /// One section-table entry, [`SECTION_ENTRY_LEN`] bytes.
@@ -157,10 +159,119 @@ pub struct MtrRecord {
     pub overlap_count: U32,
 }
 
-/// Size of an entry with `u16` ids. [Unit: bytes]
-pub const ENTRY_LEN_NARROW: usize = 6;
-/// Size of an entry with `u32` ids. [Unit: bytes]
-pub const ENTRY_LEN_WIDE: usize = 8;
+/// Entry tag (bits 7..6 of an entry's first byte): the interval is `[0, 1]`;
+/// no `s`, `t` bytes follow.
+pub const TAG_FULL: u8 = 0;
+/// Entry tag: the interval is `[0, t]`, `t < 1`; `t` follows.
+pub const TAG_TO_T: u8 = 1;
+/// Entry tag: the interval is `[s, 1]`, `s > 0`; `s` follows.
+pub const TAG_FROM_S: u8 = 2;
+/// Entry tag: the interval is `[s, t]`, `0 < s ≤ t < 1`; `s`, `t` follow.
+pub const TAG_BOTH: u8 = 3;
+/// Id-delta value in the first byte meaning "a LEB128 varint follows".
+pub const DELTA_ESCAPE: u8 = 63;
+
+/// One decoded entry of a cell's entry stream (see FORMAT.md §5.4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct RawEntry {
+    /// MTR id.
+    pub mtr: u32,
+    /// Quantized start.
+    pub s: u16,
+    /// Quantized end.
+    pub t: u16,
+}
+
+/// Why an entry stream cannot be decoded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EntryFault {
+    /// The stream ends inside an entry.
+    Truncated,
+    /// The id varint is overlong, too big, or the id overflows `u32`.
+    Id,
+    /// A value is stored that its tag's canonical form excludes (e.g. a
+    /// `[s, t]` tag with `s = 0`), or `s > t`.
+    NonCanonical,
+}
+
+/// Decodes the entry at the start of `bytes`; `prev` is the previous
+/// entry's MTR id in the same cell (`None` for the first). Returns the
+/// entry and its length in bytes.
+#[inline]
+pub fn decode_entry(bytes: &[u8], prev: Option<u32>) -> Result<(RawEntry, usize), EntryFault> {
+    let (&b0, rest) = bytes.split_first().ok_or(EntryFault::Truncated)?;
+    let tag = b0 >> 6;
+    let mut used = 1usize;
+    let mut delta = u32::from(b0 & 0x3F);
+    let mut rest = rest;
+    if b0 & 0x3F == DELTA_ESCAPE {
+        // LEB128, at most 5 bytes, minimal (no trailing zero group).
+        let mut v: u64 = 0;
+        let mut shift = 0u32;
+        loop {
+            let (&b, r) = rest.split_first().ok_or(EntryFault::Truncated)?;
+            rest = r;
+            used = used.saturating_add(1);
+            v |= u64::from(b & 0x7F) << shift;
+            if b & 0x80 == 0 {
+                if b == 0 && shift > 0 {
+                    return Err(EntryFault::Id);
+                }
+                break;
+            }
+            shift = shift.saturating_add(7);
+            if shift >= 35 {
+                return Err(EntryFault::Id);
+            }
+        }
+        delta = u32::try_from(
+            v.checked_add(u64::from(DELTA_ESCAPE))
+                .ok_or(EntryFault::Id)?,
+        )
+        .map_err(|_| EntryFault::Id)?;
+    }
+    let base = match prev {
+        None => 0u32,
+        Some(p) => p.checked_add(1).ok_or(EntryFault::Id)?,
+    };
+    let mtr = base.checked_add(delta).ok_or(EntryFault::Id)?;
+    let mut take = || -> Result<u16, EntryFault> {
+        match rest {
+            [a, b, r @ ..] => {
+                rest = r;
+                used = used.saturating_add(2);
+                Ok(u16::from_le_bytes([*a, *b]))
+            }
+            _ => Err(EntryFault::Truncated),
+        }
+    };
+    let (s, t) = match tag {
+        TAG_FULL => (0, u16::MAX),
+        TAG_TO_T => {
+            let t = take()?;
+            if t == u16::MAX {
+                return Err(EntryFault::NonCanonical);
+            }
+            (0, t)
+        }
+        TAG_FROM_S => {
+            let s = take()?;
+            if s == 0 {
+                return Err(EntryFault::NonCanonical);
+            }
+            (s, u16::MAX)
+        }
+        _ => {
+            let s = take()?;
+            let t = take()?;
+            if s == 0 || t == u16::MAX || s > t {
+                return Err(EntryFault::NonCanonical);
+            }
+            (s, t)
+        }
+    };
+    Ok((RawEntry { mtr, s, t }, used))
+}
 /// Size of [`MtrRecord`]. [Unit: bytes]
 pub const MTR_RECORD_LEN: usize = 24;
 
