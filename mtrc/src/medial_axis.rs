@@ -57,7 +57,11 @@
 //!    gets two [`NodeKind::Loop`] nodes half-way apart and becomes two open
 //!    edges ([`MaParams::split_loops`]; one closed edge on a single Loop node
 //!    when off), so that no cell sees its path across a seam at s = 0 = 1;
-//!    an edge that leaves a junction and returns to it is split the same way. Each edge's
+//!    an edge that leaves a junction and returns to it is split the same way.
+//! 6. **Long edges are split** into pieces no longer than
+//!    [`MaParams::max_edge_length`] (default 16 world units) at degree-2
+//!    Loop nodes, after the spur rounds. An MTR is the set of cells that see
+//!    one connected piece of its path; on shorter paths more cells qualify. Each edge's
 //!    cells form a 4-connected chain ([`MedialAxis::edge_cells`]); its
 //!    polyline runs through the centres of those cells with the corner cell
 //!    of each staircase step left out ([`MedialAxis::polyline_cells`]), so
@@ -114,6 +118,14 @@ pub struct MaParams {
     /// [b, 1], and could not join that MTR. `false` gives one closed edge
     /// from and to a single Loop node.
     pub split_loops: bool,
+    /// Edges longer than this are split into pieces of about equal length
+    /// at degree-2 [`NodeKind::Loop`] nodes (default 16). Shorter supporting
+    /// paths are seen in one piece by more cells and cost fewer sight tests
+    /// per cell: with 16, `mtrc compile` coverage went from 94.1 % to 99.5 %
+    /// on brc202d and from 96.6 % to 99.96 % on AR0011SR, whose compile went
+    /// from 24 s to 3 s (see `docs/design/medial-axis.md`).
+    /// [Unit: world units; 0 = no splitting]
+    pub max_edge_length: f64,
 }
 
 impl Default for MaParams {
@@ -134,7 +146,7 @@ pub struct MaParamsError {
 
 impl MaParams {
     /// The defaults for a given λ: `min_obstacle = λ`, `spur_factor = 1`,
-    /// `spur_taper = 1.5`.
+    /// `spur_taper = 1.5`, `split_loops`, `max_edge_length = 16`.
     pub fn from_lambda(lambda: f64) -> MaParams {
         MaParams {
             lambda,
@@ -142,6 +154,7 @@ impl MaParams {
             spur_factor: 1.0,
             spur_taper: 1.5,
             split_loops: true,
+            max_edge_length: 16.0,
         }
     }
 
@@ -152,6 +165,7 @@ impl MaParams {
             ("min_obstacle", self.min_obstacle),
             ("spur_factor", self.spur_factor),
             ("spur_taper", self.spur_taper),
+            ("max_edge_length", self.max_edge_length),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(MaParamsError { name, value });
@@ -182,6 +196,11 @@ impl MaParams {
                 1.5
             },
             split_loops: self.split_loops,
+            max_edge_length: if ok(self.max_edge_length) {
+                self.max_edge_length
+            } else {
+                16.0
+            },
         }
     }
 }
@@ -483,6 +502,9 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
         thin(&mut skel, dims, &spur_key, None, true, &simple);
         remove_isolated(&mut skel, dims);
         ex = extract(grid, dims, &skel, &work_df, params.split_loops);
+    }
+    if params.max_edge_length > 0.0 {
+        ex = split_long_edges(grid, ex, params.max_edge_length);
     }
 
     MedialAxis {
@@ -897,22 +919,8 @@ fn extract(
         path
     };
 
-    let push_edge = |a: u32, b: u32, cells: Vec<u32>, out: &mut EdgeOut| {
-        let vcells = cut_corners(&cells, d.w);
-        let polyline: Vec<Point> = vcells.iter().map(|&c| center(c)).collect();
-        let length = polyline
-            .windows(2)
-            .map(|s| ((s[1][0] - s[0][0]).powi(2) + (s[1][1] - s[0][1]).powi(2)).sqrt())
-            .sum();
-        out.edges.push(MaEdge {
-            a,
-            b,
-            polyline,
-            length,
-        });
-        out.edge_cells.push(cells);
-        out.polyline_cells.push(vcells);
-    };
+    let push_edge =
+        |a: u32, b: u32, cells: Vec<u32>, out: &mut EdgeOut| push_edge_to(grid, a, b, cells, out);
 
     // Edges that leave a node and come back to it (a loop through one
     // junction), split below like loops without a junction.
@@ -1052,6 +1060,84 @@ fn extract(
             nodes,
             edges: out.edges,
         },
+        edge_cells: out.edge_cells,
+        polyline_cells: out.polyline_cells,
+        node_cells,
+        node_of,
+    }
+}
+
+/// Appends edge `a`–`b` through `cells` (a 4-connected chain): polyline
+/// with the staircase corners cut, and its length.
+fn push_edge_to(grid: &Grid, a: u32, b: u32, cells: Vec<u32>, out: &mut EdgeOut) {
+    let vcells = cut_corners(&cells, grid.width as usize);
+    let polyline: Vec<Point> = vcells
+        .iter()
+        .map(|&c| grid.center(c % grid.width, c / grid.width))
+        .collect();
+    let length = polyline
+        .windows(2)
+        .map(|s| ((s[1][0] - s[0][0]).powi(2) + (s[1][1] - s[0][1]).powi(2)).sqrt())
+        .sum();
+    out.edges.push(MaEdge {
+        a,
+        b,
+        polyline,
+        length,
+    });
+    out.edge_cells.push(cells);
+    out.polyline_cells.push(vcells);
+}
+
+/// Splits every edge longer than `max_len` (world units) into
+/// ⌈length / max_len⌉ pieces of about equal length, at new
+/// [`NodeKind::Loop`] (degree-2 split) nodes on its cells.
+fn split_long_edges(grid: &Grid, ex: Extracted, max_len: f64) -> Extracted {
+    let Extracted {
+        mut graph,
+        edge_cells,
+        polyline_cells: _,
+        mut node_cells,
+        mut node_of,
+    } = ex;
+    let mut out = EdgeOut::default();
+    let edges = core::mem::take(&mut graph.edges);
+    for (e, cells) in edges.into_iter().zip(edge_cells) {
+        let pieces = (e.length / max_len).ceil();
+        if pieces.is_nan() || pieces < 2.0 || cells.len() < 3 {
+            push_edge_to(grid, e.a, e.b, cells, &mut out);
+            continue;
+        }
+        // Split indices by arc length along the chain (unit steps).
+        let k = (pieces as usize).min(cells.len() - 1);
+        let last = cells.len() - 1;
+        let mut start = 0usize;
+        let mut from = e.a;
+        for p in 1..=k {
+            let (end, to) = if p == k {
+                (last, e.b)
+            } else {
+                let idx = (last * p / k).clamp(start + 1, last - 1);
+                let c = cells[idx];
+                let id = graph.nodes.len() as u32;
+                graph.nodes.push(MaNode {
+                    pos: grid.center(c % grid.width, c / grid.width),
+                    kind: NodeKind::Loop,
+                });
+                node_cells.push(c);
+                node_of[c as usize] = id;
+                (idx, id)
+            };
+            if end > start {
+                push_edge_to(grid, from, to, cells[start..=end].to_vec(), &mut out);
+            }
+            start = end;
+            from = to;
+        }
+    }
+    graph.edges = out.edges;
+    Extracted {
+        graph,
         edge_cells: out.edge_cells,
         polyline_cells: out.polyline_cells,
         node_cells,
@@ -1402,6 +1488,14 @@ pub(crate) mod tests {
         touches.iter().filter(|&&t| !t).count() as u32
     }
 
+    /// Defaults without long-edge splitting, for tests of the graph's shape.
+    fn unsplit() -> MaParams {
+        MaParams {
+            max_edge_length: 0.0,
+            ..MaParams::default()
+        }
+    }
+
     fn run(grid: &Grid, params: &MaParams) -> MedialAxis {
         let df = distance_transform(grid);
         let ma = medial_axis(grid, &df, params);
@@ -1419,7 +1513,7 @@ pub(crate) mod tests {
     fn straight_corridor_is_one_centred_edge() {
         // Free rows 1..=7 (centre row 4), columns 1..=58.
         let g = room(60, 9);
-        let ma = run(&g, &MaParams::default());
+        let ma = run(&g, &unsplit());
         assert_eq!(ma.graph.edges.len(), 1, "{:?}", ma.graph.nodes);
         assert_eq!(ma.graph.nodes.len(), 2);
         assert!(ma.graph.nodes.iter().all(|n| n.kind == NodeKind::End));
@@ -1531,7 +1625,7 @@ pub(crate) mod tests {
                 let s = 2 + rng.below(3) as u32;
                 block(&mut g, c, r, (c + s).min(68), (r + s).min(48));
             }
-            let p = MaParams::default();
+            let p = unsplit();
             let df = distance_transform(&g);
             let ma = medial_axis(&g, &df, &p);
             check_invariants(&g, &ma);
@@ -1589,7 +1683,7 @@ pub(crate) mod tests {
         // a loop with no junction.
         let mut g = room(32, 32);
         block(&mut g, 11, 11, 20, 20);
-        let ma = run(&g, &MaParams::default());
+        let ma = run(&g, &unsplit());
         assert_eq!(cycle_rank(&ma.graph), 1);
         assert_eq!(ma.graph.nodes.len(), 2, "{:?}", ma.graph.nodes);
         assert!(ma.graph.nodes.iter().all(|n| n.kind == NodeKind::Loop));
@@ -1600,7 +1694,7 @@ pub(crate) mod tests {
         assert!((l0 - l1).abs() <= 2.0, "{l0} vs {l1}");
         let one = MaParams {
             split_loops: false,
-            ..MaParams::default()
+            ..unsplit()
         };
         let ma = run(&g, &one);
         assert_eq!(ma.graph.nodes.len(), 1);
@@ -1619,15 +1713,37 @@ pub(crate) mod tests {
         block_free(&mut g, 1, 1, 30, 30);
         block(&mut g, 11, 11, 20, 20);
         block_free(&mut g, 31, 14, 58, 16);
-        let ma = run(&g, &MaParams::default());
+        let ma = run(&g, &unsplit());
         assert_eq!(cycle_rank(&ma.graph), 1);
         let one = MaParams {
             split_loops: false,
-            ..MaParams::default()
+            ..unsplit()
         };
         let closed = run(&g, &one);
         assert!(closed.graph.edges.iter().any(|e| e.a == e.b));
         assert_eq!(ma.graph.edges.len(), closed.graph.edges.len() + 1);
+    }
+
+    #[test]
+    fn long_edges_split_on_request() {
+        let g = room(60, 9);
+        let p = MaParams {
+            max_edge_length: 10.0,
+            ..MaParams::default()
+        };
+        let whole = run(&g, &unsplit());
+        let ma = run(&g, &p);
+        let total = |m: &MedialAxis| m.graph.edges.iter().map(|e| e.length).sum::<f64>();
+        assert!(ma.graph.edges.len() >= (whole.graph.edges[0].length / 10.0).ceil() as usize);
+        assert!(ma.graph.edges.iter().all(|e| e.length <= 10.0 + 2.0));
+        assert!((total(&ma) - total(&whole)).abs() < 2.0 * ma.graph.edges.len() as f64);
+        assert_eq!(cycle_rank(&ma.graph), 0);
+        // Loops keep their cycle rank.
+        let mut g = room(40, 40);
+        block(&mut g, 17, 17, 22, 22);
+        let ma = run(&g, &p);
+        assert_eq!(cycle_rank(&ma.graph), 1);
+        assert!(ma.graph.edges.iter().all(|e| e.length <= 12.0));
     }
 
     #[test]
@@ -1660,6 +1776,16 @@ pub(crate) mod tests {
             };
             let ma = run(&g, &keep_all);
             assert_eq!(cycle_rank(&ma.graph), holes(&g) as i64, "case {case}");
+            let split = MaParams {
+                max_edge_length: 4.0,
+                ..MaParams::default()
+            };
+            let ma3 = run(&g, &split);
+            assert_eq!(
+                cycle_rank(&ma3.graph),
+                holes(&g) as i64 - ma3.ignored_obstacles as i64,
+                "case {case}, split"
+            );
             let ma2 = run(&g, &MaParams::default());
             assert_eq!(
                 cycle_rank(&ma2.graph),
@@ -1683,6 +1809,7 @@ pub(crate) mod tests {
             spur_factor: f64::INFINITY,
             spur_taper: -0.5,
             split_loops: true,
+            max_edge_length: f64::NAN,
         };
         assert!(bad.validate().is_err());
         assert_eq!(medial_axis(&g, &df, &bad), medial_axis(&g, &df, &p));
