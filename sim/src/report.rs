@@ -391,3 +391,88 @@ fn lines(title: &str, rows: &[Row], sweep: Sweep) -> String {
     s.push_str("</svg>\n");
     s
 }
+
+/// Parses a CSV written by [`csv`] (or by an older version with fewer
+/// trailing columns, which read as NaN / 0).
+pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().ok_or("empty CSV")?.split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name);
+    for need in [
+        "env",
+        "camera",
+        "targets",
+        "speed_ratio",
+        "runs",
+        "steps",
+        "visibility_mean",
+        "visibility_std",
+        "plan_us_median",
+    ] {
+        if col(need).is_none() {
+            return Err(format!("CSV header lacks the column `{need}`"));
+        }
+    }
+    let mut rows = Vec::new();
+    for (i, line) in lines.enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').collect();
+        let get = |name: &str| col(name).and_then(|c| f.get(c).copied());
+        let num = |name: &str| -> Result<f64, String> {
+            match get(name) {
+                None => Ok(f64::NAN),
+                Some(v) => v.trim().parse::<f64>().map_err(|_| {
+                    format!(
+                        "line {}: column `{name}`: expected a number, got `{v}`",
+                        i + 2
+                    )
+                }),
+            }
+        };
+        rows.push(Row {
+            env: get("env").unwrap_or_default().to_string(),
+            camera: get("camera").unwrap_or_default().to_string(),
+            targets: num("targets")? as u32,
+            speed_ratio: num("speed_ratio")? as f32,
+            runs: num("runs")? as u32,
+            steps: num("steps")? as u32,
+            visibility_mean: num("visibility_mean")?,
+            visibility_std: num("visibility_std")?,
+            plan_us_median: num("plan_us_median")?,
+            plan_us_p99: num("plan_us_p99")?,
+            distance_per_step: num("distance_per_step")?,
+            violations: num("violations").map(|v| if v.is_finite() { v as u64 } else { 0 })?,
+            goals_per_run: num("goals_per_run")?,
+            plan_us_median_seen: num("plan_us_median_seen")?,
+            seen_step_fraction: num("seen_step_fraction")?,
+        });
+    }
+    Ok(rows)
+}
+
+/// Orders rows from several files: environments in first-seen order, then
+/// the sweep value, then cameras in the paper's order.
+pub fn sort_rows(rows: &mut [Row]) {
+    let envs = uniq(rows.iter().map(|r| r.env.clone()));
+    use crate::experiment::CameraKind as K;
+    let cam_rank = |c: &str| match K::parse(c) {
+        Some(K::Reactive) => (0, 0),
+        Some(K::Io(k)) => (1, k),
+        Some(K::Var) => (2, 0),
+        Some(K::MtrNoGhost) => (3, 0),
+        Some(K::Mtr) => (4, 0),
+        Some(K::Upper) => (5, 0),
+        None => (6, 0),
+    };
+    rows.sort_by(|a, b| {
+        let ea = envs.iter().position(|e| *e == a.env);
+        let eb = envs.iter().position(|e| *e == b.env);
+        ea.cmp(&eb)
+            .then(a.targets.cmp(&b.targets))
+            .then(a.speed_ratio.total_cmp(&b.speed_ratio))
+            .then(cam_rank(&a.camera).cmp(&cam_rank(&b.camera)))
+            .then(a.camera.cmp(&b.camera))
+    });
+}

@@ -106,3 +106,22 @@ fn mtr_cameras_on_a_grid_scene_are_a_clear_error() {
         .to_string();
     assert!(e.contains("room") && e.contains("mtr"), "{e}");
 }
+
+#[test]
+fn csv_round_trips_and_combined_rows_sort_in_paper_order() {
+    let s = scene("room");
+    let scenes: [&dyn Scene; 1] = [&s];
+    let sp = spec(3);
+    let rows = run_experiment(&scenes, &sp, &|_, _| {}).unwrap();
+    let text = mtr_sim::report::csv(&rows);
+    let mut back = mtr_sim::report::parse_csv(&text).unwrap();
+    assert_eq!(mtr_sim::report::csv(&back), text);
+    back.reverse();
+    mtr_sim::report::sort_rows(&mut back);
+    assert_eq!(mtr_sim::report::csv(&back), text);
+    assert!(
+        mtr_sim::report::parse_csv("env,camera\nx,y\n")
+            .unwrap_err()
+            .contains("targets")
+    );
+}

@@ -57,7 +57,7 @@ pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
     println!(
         "   (The paper's protocol is 32 runs × 10,000 steps: `mtrc experiment fig6 --out DIR`.)"
     );
-    let files = run_named("fig6", &mtr_paths, 2, a.steps, 1, &[], true, out, ui)?;
+    let files = run_named("fig6", &mtr_paths, 2, a.steps, 1, &[], true, out, None, ui)?;
     let md = std::fs::read_to_string(&files[1]).unwrap_or_default();
     let table: String = md
         .split("## ")

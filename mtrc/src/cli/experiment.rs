@@ -54,6 +54,68 @@ pub struct Args {
     /// Worker threads (default: all cores). Results do not depend on it, timings do.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Do not simulate: combine the rows of these CSV files (e.g. camera
+    /// subsets run separately) into one table and plot.
+    #[arg(long)]
+    pub combine: Vec<PathBuf>,
+}
+
+/// Writes the CSV, Markdown and SVG of `rows`; returns the paths.
+fn write_tables(
+    name: &str,
+    title: &str,
+    rows: &[mtr_sim::experiment::Row],
+    sweep: mtr_sim::experiment::Sweep,
+    out: &Path,
+) -> anyhow::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+    let files = [
+        (out.join(format!("{name}.csv")), mtr_sim::report::csv(rows)),
+        (
+            out.join(format!("{name}.md")),
+            mtr_sim::report::markdown(title, rows, sweep),
+        ),
+        (
+            out.join(format!("{name}.svg")),
+            mtr_sim::report::svg(title, rows, sweep),
+        ),
+    ];
+    for (p, s) in &files {
+        super::write_output(p, s.as_bytes())?;
+    }
+    Ok(files.into_iter().map(|(p, _)| p).collect())
+}
+
+fn combine(name: &str, inputs: &[PathBuf], out: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    let Some((_, sweep)) = preset(name, 0, false) else {
+        return Err(super::bad_input(anyhow::anyhow!(
+            "unknown experiment `{name}` (expected fig6, fig7, fig8a, fig8b or maps)"
+        )));
+    };
+    let mut rows = Vec::new();
+    for p in inputs {
+        let text = std::fs::read_to_string(p)
+            .with_context(|| format!("{}: cannot read", p.display()))
+            .map_err(super::bad_input)?;
+        rows.extend(
+            mtr_sim::report::parse_csv(&text)
+                .map_err(|e| super::bad_input(anyhow::anyhow!("{}: {e}", p.display())))?,
+        );
+    }
+    mtr_sim::report::sort_rows(&mut rows);
+    let mut protocols: Vec<String> = Vec::new();
+    for r in &rows {
+        let p = format!("{} runs × {} steps", r.runs, r.steps);
+        if !protocols.contains(&p) {
+            protocols.push(p);
+        }
+    }
+    let title = format!(
+        "{name}: normalized visibility ({} per point; see the runs and steps columns)",
+        protocols.join(" / ")
+    );
+    write_tables(name, &title, &rows, sweep, out)
 }
 
 /// The repository's `maps/` folder: `./maps` if it exists, else the one next to this crate.
@@ -135,6 +197,28 @@ pub fn run_named(
     cameras: &[String],
     quick: bool,
     out: &Path,
+    threads: Option<usize>,
+    ui: Ui,
+) -> anyhow::Result<Vec<PathBuf>> {
+    // Own pool: the MTR planner is a large no-heap struct, so workers get big stacks.
+    let mut pool = rayon::ThreadPoolBuilder::new().stack_size(64 << 20);
+    if let Some(n) = threads {
+        pool = pool.num_threads(n.max(1));
+    }
+    let pool = pool.build().context("cannot start the worker threads")?;
+    pool.install(|| run_named_in_pool(name, maps, runs, steps, seed, cameras, quick, out, ui))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_named_in_pool(
+    name: &str,
+    maps: &[PathBuf],
+    runs: u32,
+    steps: u32,
+    seed: u64,
+    cameras: &[String],
+    quick: bool,
+    out: &Path,
     ui: Ui,
 ) -> anyhow::Result<Vec<PathBuf>> {
     let Some(_) = preset(name, 0, quick) else {
@@ -173,31 +257,16 @@ pub fn run_named(
     let t1 = Instant::now();
     let rows = run_experiment(&refs, &spec, &|d, _| bar.set_position(d))?;
     bar.finish_and_clear();
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
     let title = format!(
         "{name}: normalized visibility, {runs} runs × {steps} steps per point (seed {seed})"
     );
-    let files = [
-        (out.join(format!("{name}.csv")), mtr_sim::report::csv(&rows)),
-        (
-            out.join(format!("{name}.md")),
-            mtr_sim::report::markdown(&title, &rows, sweep),
-        ),
-        (
-            out.join(format!("{name}.svg")),
-            mtr_sim::report::svg(&title, &rows, sweep),
-        ),
-    ];
-    for (p, s) in &files {
-        super::write_output(p, s.as_bytes())?;
-    }
+    let files = write_tables(name, &title, &rows, sweep, out)?;
     ui.summary(format!(
         "{name}: {} data points × {runs} runs × {steps} steps in {:.1} s",
         rows.len(),
         t1.elapsed().as_secs_f64()
     ));
-    Ok(files.into_iter().map(|(p, _)| p).collect())
+    Ok(files)
 }
 
 pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
@@ -208,32 +277,29 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
             "--runs and --steps must be at least 1"
         )));
     }
+    if !args.combine.is_empty() {
+        for f in combine(&args.name, &args.combine, &args.out)? {
+            println!("{}", f.display());
+        }
+        return Ok(());
+    }
     let maps = if args.maps.is_empty() {
         default_maps(&args.name)?
     } else {
         args.maps.clone()
     };
-    let go = || {
-        run_named(
-            &args.name,
-            &maps,
-            runs,
-            steps,
-            args.seed,
-            &args.cameras,
-            args.quick,
-            &args.out,
-            ui,
-        )
-    };
-    let files = match args.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
-            .build()
-            .context("cannot start the worker threads")?
-            .install(go)?,
-        None => go()?,
-    };
+    let files = run_named(
+        &args.name,
+        &maps,
+        runs,
+        steps,
+        args.seed,
+        &args.cameras,
+        args.quick,
+        &args.out,
+        args.threads,
+        ui,
+    )?;
     for f in files {
         println!("{}", f.display());
     }
