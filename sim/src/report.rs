@@ -67,8 +67,15 @@ fn x_of(r: &Row, sweep: Sweep) -> String {
 pub fn markdown(title: &str, rows: &[Row], sweep: Sweep) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# {title}\n");
-    if let Some(r) = rows.first() {
-        let _ = writeln!(s, "{} runs × {} steps per data point.\n", r.runs, r.steps);
+    let protocols = uniq(rows.iter().map(|r| (r.runs, r.steps)));
+    let mixed = protocols.len() > 1;
+    if let [(runs, steps)] = protocols[..] {
+        let _ = writeln!(s, "{runs} runs × {steps} steps per data point.\n");
+    } else if mixed {
+        let _ = writeln!(
+            s,
+            "The protocol differs between rows: see the last table.\n"
+        );
     }
     let cams = uniq(rows.iter().map(|r| r.camera.clone()));
     let keys = uniq(rows.iter().map(|r| (r.env.clone(), x_of(r, sweep))));
@@ -137,6 +144,11 @@ pub fn markdown(title: &str, rows: &[Row], sweep: Sweep) -> String {
     table(&mut s, "Camera distance per step (world units)", &|r| {
         format!("{:.3}", r.distance_per_step)
     });
+    if mixed {
+        table(&mut s, "Protocol (runs × steps per data point)", &|r| {
+            format!("{} × {}", r.runs, r.steps)
+        });
+    }
     let viol: u64 = rows.iter().map(|r| r.violations).sum();
     let _ = writeln!(
         s,
