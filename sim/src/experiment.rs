@@ -122,13 +122,13 @@ impl Default for SimParams {
         SimParams {
             view_angle: 90f32.to_radians(),
             r_near: 1.0,
-            r_far: 20.0,
+            r_far: 40.0,
             camera_speed: 0.5,
             io_candidates: 32,
             roadmap: RoadmapParams {
                 spacing: 3.0,
                 rays: 16,
-                max_range: 20.0,
+                max_range: 40.0,
             },
         }
     }

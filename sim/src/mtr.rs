@@ -8,11 +8,25 @@
 //! per run) and [`MtrCamera`]. Invariant: every answer about the world —
 //! occupancy, line of sight, the seen test — comes from `mtr_runtime`'s
 //! public API, so the cameras are judged by the same rule the planner uses.
-use crate::camera::{Camera, CameraParams};
+use crate::camera::{Camera, CameraParams, Observation};
 use crate::env::{Env, Pose, View};
 use crate::experiment::{CameraKind, Loaded, Scene};
 use crate::geom::V2;
-use mtr_runtime::MtrMap;
+use mtr_runtime::{CameraPose, MtrMap, Planner, PlannerConfig, TargetObs};
+
+/// Most targets plus ghosts a planner tracks (the experiments use ≤ 100 targets;
+/// ghosts only fill the group size).
+pub const MAX_TARGETS: usize = 128;
+/// Longest planning horizon (the paper and the experiments use 20).
+pub const MAX_HORIZON: usize = 24;
+
+fn rt_view(v: &View) -> mtr_runtime::View {
+    mtr_runtime::View {
+        angle: v.angle,
+        r_near: v.r_near,
+        r_far: v.r_far,
+    }
+}
 
 /// A loaded `.mtr` map.
 #[derive(Clone, Copy, Debug)]
@@ -41,8 +55,15 @@ impl Env for MtrEnv<'_> {
         self.map.line_of_sight(a, b)
     }
     fn sees(&self, cam: &Pose, view: &View, p: V2) -> bool {
-        // Until the runtime's `sees` lands: the same cone test plus the runtime's line of sight.
-        crate::env::in_cone(cam, view, p) && self.map.line_of_sight(cam.pos, p)
+        mtr_runtime::sees(
+            &self.map,
+            &CameraPose {
+                pos: cam.pos,
+                heading: cam.heading,
+            },
+            &rt_view(view),
+            p,
+        )
     }
     fn cell_at(&self, p: V2) -> Option<u32> {
         self.map.cell_at(p)
@@ -52,17 +73,100 @@ impl Env for MtrEnv<'_> {
     }
 }
 
+/// An MTR camera: the runtime planner.
+pub struct MtrCamera<'m> {
+    map: MtrMap<'m>,
+    planner: Box<Planner<'m, MAX_TARGETS, MAX_HORIZON>>,
+    kind: CameraKind,
+    obs: Vec<TargetObs>,
+}
+
+impl core::fmt::Debug for MtrCamera<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("MtrCamera")
+            .field("kind", &self.kind)
+            .finish()
+    }
+}
+
+impl<'m> MtrCamera<'m> {
+    /// The planner configuration for a camera kind (horizon 20, Δt = 1 step).
+    pub fn config(kind: CameraKind, p: &CameraParams) -> PlannerConfig {
+        PlannerConfig {
+            horizon: 20,
+            dt: 1.0,
+            camera_speed: p.speed,
+            target_speed: p.target_speed,
+            view: rt_view(&p.view),
+            ghosts: kind != CameraKind::MtrNoGhost,
+            unlimited_speed: kind == CameraKind::Upper,
+        }
+    }
+
+    /// A camera of `kind` (`Mtr`, `MtrNoGhost` or `Upper`) starting at `start`.
+    pub fn new(map: MtrMap<'m>, kind: CameraKind, p: &CameraParams, start: Pose) -> Self {
+        let cfg = Self::config(kind, p);
+        let planner = Box::new(Planner::new(
+            map,
+            cfg,
+            CameraPose {
+                pos: start.pos,
+                heading: start.heading,
+            },
+        ));
+        MtrCamera {
+            map,
+            planner,
+            kind,
+            obs: Vec::with_capacity(MAX_TARGETS),
+        }
+    }
+}
+
+impl Camera for MtrCamera<'_> {
+    fn name(&self) -> String {
+        self.kind.name()
+    }
+    fn step(&mut self, o: &Observation<'_>) -> Pose {
+        self.obs.clear();
+        self.obs
+            .extend(o.seen.iter().take(MAX_TARGETS).map(|s| TargetObs {
+                pos: s.pos,
+                vel: s.vel,
+            }));
+        let out = self.planner.step(&self.obs, o.group_size);
+        Pose {
+            pos: out.pose.pos,
+            heading: out.pose.heading,
+        }
+    }
+    fn ghosts(&self) -> Vec<V2> {
+        self.planner.ghosts().to_vec()
+    }
+    fn support_path(&self) -> Vec<V2> {
+        match self.planner.current_mtr() {
+            Some(m) => self.map.path_vertices(m).collect(),
+            None => Vec::new(),
+        }
+    }
+    fn unlimited(&self) -> bool {
+        self.kind == CameraKind::Upper
+    }
+}
+
 impl Loaded for MtrEnv<'_> {
     fn env(&self) -> &dyn Env {
         self
     }
     fn mtr_camera(
         &self,
-        _kind: CameraKind,
-        _params: &CameraParams,
-        _start: Pose,
+        kind: CameraKind,
+        params: &CameraParams,
+        start: Pose,
     ) -> Option<Box<dyn Camera + '_>> {
-        None
+        kind.is_mtr().then(|| {
+            Box::new(MtrCamera::new(self.map, kind, params, start)) as Box<dyn Camera + '_>
+        })
     }
 }
 

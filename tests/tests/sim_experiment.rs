@@ -37,6 +37,7 @@ fn grid_env(g: &mtrc::map::Grid) -> GridEnv {
 
 #[test]
 fn runtime_env_agrees_with_the_simulators_grid_rule() {
+    // (sees: the runtime's `sees` against the oracle's cone test + grid rule)
     let (scene, grid) = compile("maps/external/arena.map");
     let loaded = scene.load().unwrap();
     let env = loaded.env();
@@ -128,9 +129,7 @@ fn quick_fig6_table_has_every_row_with_sane_values() {
         .map(|n| compile(&format!("maps/{n}.geojson")).0)
         .collect();
     let refs: Vec<&dyn Scene> = scenes.iter().map(|s| s as &dyn Scene).collect();
-    let (mut scenarios, _) = preset("fig6", scenes.len(), true).unwrap();
-    // MTR cameras join this test once the runtime planner is on main.
-    scenarios.retain(|s| !s.camera.is_mtr());
+    let (scenarios, _) = preset("fig6", scenes.len(), true).unwrap();
     let spec = ExperimentSpec {
         name: "fig6".into(),
         scenarios,
@@ -140,11 +139,7 @@ fn quick_fig6_table_has_every_row_with_sane_values() {
         sim: SimParams::default(),
     };
     let rows = run_experiment(&refs, &spec, &|_, _| {}).unwrap();
-    let cams: Vec<String> = CameraKind::ALL
-        .iter()
-        .filter(|c| !c.is_mtr())
-        .map(|c| c.name())
-        .collect();
+    let cams: Vec<String> = CameraKind::ALL.iter().map(|c| c.name()).collect();
     assert_eq!(rows.len(), names.len() * cams.len());
     for n in names {
         for c in &cams {
@@ -159,8 +154,11 @@ fn quick_fig6_table_has_every_row_with_sane_values() {
                     && r.plan_us_p99 >= r.plan_us_median * 0.99,
                 "{r:?}"
             );
+            // The planner's own speed limit and free-space claims are checked by the simulator.
             assert_eq!(r.violations, 0, "{r:?}");
-            assert!(r.distance_per_step <= 0.5 + 1e-4, "{r:?}");
+            if c != "upper" {
+                assert!(r.distance_per_step <= 0.5 + 1e-4, "{r:?}");
+            }
             assert_eq!((r.runs, r.steps, r.targets), (2, 40, 50));
         }
     }
@@ -169,4 +167,37 @@ fn quick_fig6_table_has_every_row_with_sane_values() {
         "env,camera,targets,speed_ratio,runs,steps,visibility_mean,visibility_std,plan_us_median"
     ));
     assert_eq!(csv.lines().count(), rows.len() + 1);
+}
+
+#[test]
+fn mtr_cameras_follow_a_group_in_an_open_room() {
+    // A plain open room: every MTR camera should keep a slow group mostly in view.
+    let (scene, _) = compile("maps/disc.geojson");
+    let refs: [&dyn Scene; 1] = [&scene];
+    let scenarios = [CameraKind::Mtr, CameraKind::MtrNoGhost, CameraKind::Upper]
+        .iter()
+        .map(|&camera| mtr_sim::experiment::Scenario {
+            env: 0,
+            camera,
+            targets: 30,
+            speed_ratio: 0.5,
+        })
+        .collect();
+    let spec = ExperimentSpec {
+        name: "t".into(),
+        scenarios,
+        runs: 2,
+        steps: 300,
+        seed: 2,
+        sim: SimParams::default(),
+    };
+    let rows = run_experiment(&refs, &spec, &|_, _| {}).unwrap();
+    for r in &rows {
+        assert!(
+            r.visibility_mean > 0.2,
+            "{} sees too little: {r:?}",
+            r.camera
+        );
+        assert_eq!(r.violations, 0, "{r:?}");
+    }
 }

@@ -57,7 +57,19 @@ pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
     println!(
         "   (The paper's protocol is 32 runs × 10,000 steps: `mtrc experiment fig6 --out DIR`.)"
     );
-    let files = run_named("fig6", &mtr_paths, 2, a.steps, 1, &[], true, out, None, ui)?;
+    let files = run_named(
+        "fig6",
+        &mtr_paths,
+        2,
+        a.steps,
+        1,
+        &[],
+        true,
+        out,
+        None,
+        mtr_sim::experiment::SimParams::default(),
+        ui,
+    )?;
     let md = std::fs::read_to_string(&files[1]).unwrap_or_default();
     let table: String = md
         .split("## ")
@@ -87,8 +99,30 @@ pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
     let islands = &mtr_paths[2];
     let svg = out.join("replay-islands-mtr.svg");
     let png = out.join("replay-islands-mtr.png");
-    let r = super::replay::replay(islands, "mtr", 1200, 1, 50, 0.5, None, &svg, ui)?;
-    super::replay::replay(islands, "mtr", 1200, 1, 50, 0.5, Some(12), &png, ui)?;
+    let r = super::replay::replay(
+        islands,
+        "mtr",
+        1200,
+        1,
+        50,
+        0.5,
+        None,
+        &svg,
+        mtr_sim::experiment::SimParams::default(),
+        ui,
+    )?;
+    super::replay::replay(
+        islands,
+        "mtr",
+        1200,
+        1,
+        50,
+        0.5,
+        Some(12),
+        &png,
+        mtr_sim::experiment::SimParams::default(),
+        ui,
+    )?;
     println!(
         "   visibility over the run {:.3}; blue dots = targets the camera sees, hollow = hidden, orange rings = ghost",
         r.visibility

@@ -54,10 +54,61 @@ pub struct Args {
     /// Worker threads (default: all cores). Results do not depend on it, timings do.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// View and camera-speed settings.
+    #[command(flatten)]
+    pub view: ViewArgs,
     /// Do not simulate: combine the rows of these CSV files (e.g. camera
     /// subsets run separately) into one table and plot.
     #[arg(long)]
     pub combine: Vec<PathBuf>,
+}
+
+/// The camera's view and speed (defaults: docs/design/sim.md).
+#[derive(clap::Args, Debug, Clone)]
+pub struct ViewArgs {
+    /// Full view angle. [Unit: degrees]
+    #[arg(long, default_value_t = 90.0)]
+    pub view_angle: f32,
+    /// Near view distance. [Unit: cells]
+    #[arg(long, default_value_t = 1.0)]
+    pub r_near: f32,
+    /// Far view distance. [Unit: cells]
+    #[arg(long, default_value_t = 40.0)]
+    pub r_far: f32,
+    /// Camera maximum speed. [Unit: cells per step]
+    #[arg(long, default_value_t = 0.5)]
+    pub camera_speed: f32,
+}
+
+impl ViewArgs {
+    /// The simulator settings, checked.
+    pub fn sim(&self) -> anyhow::Result<SimParams> {
+        let ok = |x: f32| x.is_finite() && x >= 0.0;
+        if !(ok(self.view_angle) && self.view_angle > 0.0 && self.view_angle <= 360.0) {
+            return Err(super::bad_input(anyhow::anyhow!(
+                "--view-angle must be in (0, 360] degrees"
+            )));
+        }
+        if !(ok(self.r_near) && ok(self.r_far) && self.r_far > self.r_near) {
+            return Err(super::bad_input(anyhow::anyhow!(
+                "--r-near and --r-far must satisfy 0 <= r_near < r_far"
+            )));
+        }
+        if !(ok(self.camera_speed) && self.camera_speed > 0.0) {
+            return Err(super::bad_input(anyhow::anyhow!(
+                "--camera-speed must be positive"
+            )));
+        }
+        let mut sim = SimParams {
+            view_angle: self.view_angle.to_radians(),
+            r_near: self.r_near,
+            r_far: self.r_far,
+            camera_speed: self.camera_speed,
+            ..SimParams::default()
+        };
+        sim.roadmap.max_range = self.r_far;
+        Ok(sim)
+    }
 }
 
 /// Writes the CSV, Markdown and SVG of `rows`; returns the paths.
@@ -87,7 +138,12 @@ fn write_tables(
     Ok(files.into_iter().map(|(p, _)| p).collect())
 }
 
-fn combine(name: &str, inputs: &[PathBuf], out: &Path) -> anyhow::Result<Vec<PathBuf>> {
+fn combine(
+    name: &str,
+    inputs: &[PathBuf],
+    cameras: &[String],
+    out: &Path,
+) -> anyhow::Result<Vec<PathBuf>> {
     let Some((_, sweep)) = preset(name, 0, false) else {
         return Err(super::bad_input(anyhow::anyhow!(
             "unknown experiment `{name}` (expected fig6, fig7, fig8a, fig8b or maps)"
@@ -102,6 +158,9 @@ fn combine(name: &str, inputs: &[PathBuf], out: &Path) -> anyhow::Result<Vec<Pat
             mtr_sim::report::parse_csv(&text)
                 .map_err(|e| super::bad_input(anyhow::anyhow!("{}: {e}", p.display())))?,
         );
+    }
+    if !cameras.is_empty() {
+        rows.retain(|r| cameras.iter().any(|c| *c == r.camera));
     }
     mtr_sim::report::sort_rows(&mut rows);
     let mut protocols: Vec<String> = Vec::new();
@@ -198,6 +257,7 @@ pub fn run_named(
     quick: bool,
     out: &Path,
     threads: Option<usize>,
+    sim: SimParams,
     ui: Ui,
 ) -> anyhow::Result<Vec<PathBuf>> {
     // Own pool: the MTR planner is a large no-heap struct, so workers get big stacks.
@@ -206,7 +266,7 @@ pub fn run_named(
         pool = pool.num_threads(n.max(1));
     }
     let pool = pool.build().context("cannot start the worker threads")?;
-    pool.install(|| run_named_in_pool(name, maps, runs, steps, seed, cameras, quick, out, ui))
+    pool.install(|| run_named_in_pool(name, maps, runs, steps, seed, cameras, quick, out, sim, ui))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -219,6 +279,7 @@ fn run_named_in_pool(
     cameras: &[String],
     quick: bool,
     out: &Path,
+    sim: SimParams,
     ui: Ui,
 ) -> anyhow::Result<Vec<PathBuf>> {
     let Some(_) = preset(name, 0, quick) else {
@@ -250,7 +311,7 @@ fn run_named_in_pool(
         runs,
         steps,
         seed,
-        sim: SimParams::default(),
+        sim,
     };
     let refs: Vec<&dyn Scene> = scenes.iter().map(|s| s as &dyn Scene).collect();
     let bar = super::progress(ui, (spec.scenarios.len() as u64) * runs as u64, name);
@@ -278,7 +339,7 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
         )));
     }
     if !args.combine.is_empty() {
-        for f in combine(&args.name, &args.combine, &args.out)? {
+        for f in combine(&args.name, &args.combine, &args.cameras, &args.out)? {
             println!("{}", f.display());
         }
         return Ok(());
@@ -298,6 +359,7 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
         args.quick,
         &args.out,
         args.threads,
+        args.view.sim()?,
         ui,
     )?;
     for f in files {

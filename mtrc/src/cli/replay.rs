@@ -36,6 +36,9 @@ pub struct Args {
     /// Frames to draw (default 120 for SVG, 12 for PNG), evenly spaced over the run.
     #[arg(long)]
     pub frames: Option<u32>,
+    /// View and camera-speed settings.
+    #[command(flatten)]
+    pub view: super::experiment::ViewArgs,
     /// Output file, `.svg` (animated) or `.png` (strip of frames).
     #[arg(short, long)]
     pub out: PathBuf,
@@ -58,6 +61,7 @@ pub fn replay(
     speed_ratio: f32,
     frames: Option<u32>,
     out: &Path,
+    sim: SimParams,
     ui: Ui,
 ) -> anyhow::Result<ReplayResult> {
     let kind = CameraKind::parse(camera)
@@ -79,7 +83,6 @@ pub fn replay(
         )));
     }
     let scene = load_scene(map, ui)?;
-    let sim = SimParams::default();
     let roadmap = if kind == CameraKind::Var {
         Some(roadmap_for(&scene, &sim, seed)?)
     } else {
@@ -168,6 +171,7 @@ pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
         a.speed_ratio,
         a.frames,
         &a.out,
+        a.view.sim()?,
         ui,
     )?;
     Ok(())
