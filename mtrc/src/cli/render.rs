@@ -22,7 +22,7 @@ Examples:
   mtrc render rss.mtr --layer overview -o rss-overview.png
   mtrc render rss.mtr --layer mtr --mtr 4 -o rss-mtr4.svg")]
 pub struct Args {
-    /// A map file (.map .png .pgm .ppm .pbm .geojson .json .poly .obj) or a compiled .mtr file.
+    /// A map file (.map .png .pgm .ppm .pbm .geojson .json .poly .obj .mesh) or a compiled .mtr file.
     pub input: PathBuf,
     /// Output picture; .png or .svg.
     #[arg(short, long, value_name = "OUT")]
@@ -33,7 +33,7 @@ pub struct Args {
     /// The MTR to draw with `--layer mtr` [default: 0].
     #[arg(long, value_name = "ID")]
     pub mtr: Option<u32>,
-    /// Longer side of the map area in pixels (cells are at most 32 px).
+    /// Longer side of the map area in pixels, 16-4096 (cells are at most 32 px).
     #[arg(long, default_value_t = 900, value_name = "PX")]
     pub size: u32,
     /// Medial-axis parameter λ when a map file is compiled in memory
@@ -94,9 +94,9 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
             )));
         }
     };
-    if args.size < 16 || args.size > 16384 {
+    if args.size < 16 || args.size > 4096 {
         return Err(bad_input(anyhow::anyhow!(
-            "--size: expected 16..16384 pixels, found {}",
+            "--size: expected 16..4096 pixels, found {}",
             args.size
         )));
     }
