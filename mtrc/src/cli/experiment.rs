@@ -160,7 +160,7 @@ fn combine(
         );
     }
     if !cameras.is_empty() {
-        rows.retain(|r| cameras.iter().any(|c| *c == r.camera));
+        rows.retain(|r| cameras.contains(&r.camera));
     }
     mtr_sim::report::sort_rows(&mut rows);
     let mut protocols: Vec<String> = Vec::new();
