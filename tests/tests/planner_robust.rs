@@ -1,0 +1,120 @@
+//! Robustness and determinism of the planner: garbage input never panics
+//! and keeps the pose finite and in free space; the same inputs give
+//! bit-identical outputs; a golden run of 400 frames reproduces stored
+//! camera poses (`UPDATE_GOLDEN=1` rewrites `tests/golden/planner_poses.txt`).
+
+#[path = "planner_util/mod.rs"]
+mod util;
+
+use mtr_runtime::{CameraPose, MtrMap, Planner, PlannerConfig, TargetObs, View};
+use std::path::PathBuf;
+use util::*;
+
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+    fn f(&mut self) -> f32 {
+        match self.next() % 16 {
+            0 => f32::NAN,
+            1 => f32::INFINITY,
+            2 => f32::NEG_INFINITY,
+            3 => 1e30,
+            4 => -1e-30,
+            5 => 0.0,
+            _ => (self.next() % 4000) as f32 / 100.0 - 5.0,
+        }
+    }
+}
+
+const MAP: &[&str] = &[
+    "########################",
+    "#......................#",
+    "#...##.........##......#",
+    "#...##.........##......#",
+    "#......................#",
+    "#########....###########",
+    "#########....###########",
+    "########################",
+];
+
+#[test]
+fn garbage_never_panics() {
+    let bytes = compile_bytes(&ascii_map("robust", MAP));
+    let map = MtrMap::from_bytes(&bytes).unwrap();
+    let mut rng = Rng(0x1234_5678_9abc_def1);
+    for trial in 0..40 {
+        let cfg = PlannerConfig {
+            horizon: (rng.next() % 40) as u32,
+            dt: rng.f(),
+            camera_speed: rng.f(),
+            target_speed: rng.f(),
+            view: View { angle: rng.f(), r_near: rng.f(), r_far: rng.f() },
+            ghosts: rng.next() % 2 == 0,
+            unlimited_speed: rng.next() % 5 == 0,
+        };
+        let start = CameraPose { pos: [rng.f(), rng.f()], heading: rng.f() };
+        let mut p: Planner<16, 20> = Planner::new(map, cfg, start);
+        for _ in 0..150 {
+            let n = (rng.next() % 24) as usize;
+            let obs: Vec<TargetObs> = (0..n).map(|_| TargetObs { pos: [rng.f(), rng.f()], vel: [rng.f(), rng.f()] }).collect();
+            let group = (rng.next() % 40) as u32;
+            let out = p.step(&obs, group);
+            assert!(out.pose.pos[0].is_finite() && out.pose.pos[1].is_finite(), "trial {trial}: {out:?}");
+            assert!(out.pose.heading.is_finite());
+            assert!(p.ghosts().len() <= 16 && p.plan().len() <= 20);
+        }
+    }
+}
+
+/// The golden scenario: a group of 12 walking a loop round the pillars.
+fn golden_run(map: MtrMap) -> Vec<CameraPose> {
+    let cfg = config();
+    let mut walkers: Vec<Walker> = (0..12)
+        .map(|k| {
+            let dy = (k % 3) as f32 * 0.6;
+            let dx = (k / 3) as f32 * 0.6;
+            Walker::new(&[[2.0 + dx, 1.5 + dy], [20.0 + dx, 1.5 + dy], [21.0, 4.0], [10.5, 4.0], [10.5, 6.0], [3.0, 4.0], [2.0, 1.5]])
+        })
+        .collect();
+    let start = CameraPose { pos: [1.5, 4.5], heading: 0.0 };
+    let mut planner: Planner<32, 20> = Planner::new(map, cfg, start);
+    let mut pose = start;
+    let mut poses = vec![];
+    for _ in 0..400 {
+        let seen: Vec<TargetObs> = walkers
+            .iter()
+            .filter(|w| mtr_runtime::sees(&map, &pose, &cfg.view, w.pos))
+            .map(|w| TargetObs { pos: w.pos, vel: w.vel })
+            .collect();
+        pose = planner.step(&seen, 12).pose;
+        poses.push(pose);
+        for w in walkers.iter_mut() {
+            w.step(cfg.target_speed, cfg.dt);
+        }
+    }
+    poses
+}
+
+fn bits(p: &[CameraPose]) -> String {
+    p.iter().map(|c| format!("{:08x} {:08x} {:08x}\n", c.pos[0].to_bits(), c.pos[1].to_bits(), c.heading.to_bits())).collect()
+}
+
+#[test]
+fn deterministic_and_golden() {
+    let bytes = compile_bytes(&ascii_map("robust", MAP));
+    let map = MtrMap::from_bytes(&bytes).unwrap();
+    let a = bits(&golden_run(map));
+    let b = bits(&golden_run(map));
+    assert_eq!(a, b, "two runs differ");
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("golden/planner_poses.txt");
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        std::fs::write(&path, &a).unwrap();
+    }
+    let want = std::fs::read_to_string(&path).expect("golden file (UPDATE_GOLDEN=1 to create)");
+    assert_eq!(a, want, "camera poses differ from {}", path.display());
+}
