@@ -61,6 +61,42 @@
 //!
 //! `unlimited_speed` is the paper's "upper bound" camera: the reach is the
 //! whole path and switches and approaches happen at once.
+//!
+//! # Embedding in a game loop
+//!
+//! ```
+//! use mtr_runtime::{sees, CameraPose, MtrMap, Planner, PlannerConfig, TargetObs};
+//!
+//! /// One game session: `mtr` is the compiled map (`mtrc compile`), `group`
+//! /// the positions and velocities of the group, updated by the game.
+//! fn play(mtr: &[u8], group: &mut [TargetObs], frames: u32) -> Result<CameraPose, mtr_runtime::LoadError> {
+//!     let map = MtrMap::from_bytes(mtr)?; // validate once, borrow the bytes
+//!     let cfg = PlannerConfig { dt: 1.0 / 60.0, ..PlannerConfig::default() };
+//!     // Up to 128 targets (visible + ghosts), horizon up to 20 steps; no heap.
+//!     let mut camera: Planner<128, 20> = Planner::new(map, cfg, CameraPose { pos: [2.0, 2.0], heading: 0.0 });
+//!     let mut pose = camera.pose();
+//!     let mut seen = [TargetObs::default(); 128];
+//!     for _ in 0..frames {
+//!         // 1. What the camera sees now (the same rule as the planner's).
+//!         let mut n = 0;
+//!         for t in group.iter().filter(|t| sees(&map, &pose, &cfg.view, t.pos)).take(seen.len()) {
+//!             seen[n] = *t;
+//!             n += 1;
+//!         }
+//!         // 2. Plan: the camera's pose for this frame.
+//!         let out = camera.step(&seen[..n], group.len() as u32);
+//!         pose = out.pose;
+//!         // 3. Render from `pose`; `camera.plan()` and `camera.ghosts()` are there for debug drawing.
+//!         // 4. The game moves the group (here: straight on).
+//!         for t in group.iter_mut() {
+//!             t.pos[0] += t.vel[0] * cfg.dt;
+//!             t.pos[1] += t.vel[1] * cfg.dt;
+//!         }
+//!     }
+//!     Ok(pose)
+//! }
+//! # assert!(play(&[0u8; 4], &mut [], 1).is_err());
+//! ```
 // `!(a <= b)` is deliberate: it also rejects NaN. Index loops walk
 // parallel fixed arrays.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
@@ -1102,8 +1138,12 @@ fn best_subinterval(
     if !(wlo <= whi) {
         return None;
     }
-    bins.fill(0);
     let b = BINS as f32;
+    // Only the bins whose centres lie in the window can be chosen: clear
+    // and scan just those (the window is a few cells wide at camera speed).
+    let jlo = libm::floorf(wlo * b - 0.5).clamp(0.0, b - 1.0) as usize;
+    let jhi = libm::ceilf(whi * b - 0.5).clamp(0.0, b - 1.0) as usize;
+    bins[jlo..=jhi + 1].fill(0);
     let mut any = false;
     for &(s, t) in iv {
         let lo = s.max(wlo);
@@ -1124,8 +1164,8 @@ fn best_subinterval(
     }
     let mut run = 0;
     let mut best: Option<(usize, i32, f32)> = None;
-    for (j, v) in bins.iter().take(BINS).enumerate() {
-        run += *v;
+    for j in jlo..=jhi {
+        run += bins[j];
         if run <= 0 {
             continue;
         }

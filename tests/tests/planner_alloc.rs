@@ -7,9 +7,10 @@
 mod util;
 
 use mtr_runtime::{CameraPose, MtrMap, Planner, TargetObs};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicU64, Ordering};
+use core::alloc::{GlobalAlloc, Layout};
+use core::cell::Cell;
+use core::sync::atomic::{AtomicU64, Ordering};
+use std::alloc::System;
 use util::*;
 
 struct Counting;
@@ -61,7 +62,14 @@ fn step_never_allocates() {
     let bytes = compile_bytes(&ascii_map("alloc", MAP));
     let map = MtrMap::from_bytes(&bytes).unwrap();
     let cfg = config();
-    let mut planner: Box<Planner<64, 20>> = Box::new(Planner::new(map, cfg, CameraPose { pos: [1.5, 9.5], heading: 0.0 }));
+    let mut planner: Box<Planner<64, 20>> = Box::new(Planner::new(
+        map,
+        cfg,
+        CameraPose {
+            pos: [1.5, 9.5],
+            heading: 0.0,
+        },
+    ));
     // Pre-built observation sets (allocated before arming).
     let mut frames: Vec<Vec<TargetObs>> = Vec::new();
     for f in 0..3000u32 {
@@ -71,12 +79,21 @@ fn step_never_allocates() {
             .map(|k| {
                 let x = 3.0 + (t + k as f32 * 0.7) % 28.0;
                 let y = 1.5 + (k % 5) as f32;
-                TargetObs { pos: [x, y], vel: [2.0, 0.3 * (k as f32).sin()] }
+                TargetObs {
+                    pos: [x, y],
+                    vel: [2.0, 0.3 * (k as f32).sin()],
+                }
             })
             .collect();
-        if f % 97 == 0 {
-            obs.push(TargetObs { pos: [f32::NAN, 1.0], vel: [f32::INFINITY, 0.0] });
-            obs.push(TargetObs { pos: [1e9, -1e9], vel: [0.0, 0.0] });
+        if f.is_multiple_of(97) {
+            obs.push(TargetObs {
+                pos: [f32::NAN, 1.0],
+                vel: [f32::INFINITY, 0.0],
+            });
+            obs.push(TargetObs {
+                pos: [1e9, -1e9],
+                vel: [0.0, 0.0],
+            });
         }
         frames.push(obs);
     }

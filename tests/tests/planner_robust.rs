@@ -53,18 +53,33 @@ fn garbage_never_panics() {
             dt: rng.f(),
             camera_speed: rng.f(),
             target_speed: rng.f(),
-            view: View { angle: rng.f(), r_near: rng.f(), r_far: rng.f() },
-            ghosts: rng.next() % 2 == 0,
-            unlimited_speed: rng.next() % 5 == 0,
+            view: View {
+                angle: rng.f(),
+                r_near: rng.f(),
+                r_far: rng.f(),
+            },
+            ghosts: rng.next().is_multiple_of(2),
+            unlimited_speed: rng.next().is_multiple_of(5),
         };
-        let start = CameraPose { pos: [rng.f(), rng.f()], heading: rng.f() };
+        let start = CameraPose {
+            pos: [rng.f(), rng.f()],
+            heading: rng.f(),
+        };
         let mut p: Planner<16, 20> = Planner::new(map, cfg, start);
         for _ in 0..150 {
             let n = (rng.next() % 24) as usize;
-            let obs: Vec<TargetObs> = (0..n).map(|_| TargetObs { pos: [rng.f(), rng.f()], vel: [rng.f(), rng.f()] }).collect();
+            let obs: Vec<TargetObs> = (0..n)
+                .map(|_| TargetObs {
+                    pos: [rng.f(), rng.f()],
+                    vel: [rng.f(), rng.f()],
+                })
+                .collect();
             let group = (rng.next() % 40) as u32;
             let out = p.step(&obs, group);
-            assert!(out.pose.pos[0].is_finite() && out.pose.pos[1].is_finite(), "trial {trial}: {out:?}");
+            assert!(
+                out.pose.pos[0].is_finite() && out.pose.pos[1].is_finite(),
+                "trial {trial}: {out:?}"
+            );
             assert!(out.pose.heading.is_finite());
             assert!(p.ghosts().len() <= 16 && p.plan().len() <= 20);
         }
@@ -78,10 +93,21 @@ fn golden_run(map: MtrMap) -> Vec<CameraPose> {
         .map(|k| {
             let dy = (k % 3) as f32 * 0.6;
             let dx = (k / 3) as f32 * 0.6;
-            Walker::new(&[[2.0 + dx, 1.5 + dy], [20.0 + dx, 1.5 + dy], [21.0, 4.0], [10.5, 4.0], [10.5, 6.0], [3.0, 4.0], [2.0, 1.5]])
+            Walker::new(&[
+                [2.0 + dx, 1.5 + dy],
+                [20.0 + dx, 1.5 + dy],
+                [21.0, 4.0],
+                [10.5, 4.0],
+                [10.5, 6.0],
+                [3.0, 4.0],
+                [2.0, 1.5],
+            ])
         })
         .collect();
-    let start = CameraPose { pos: [1.5, 4.5], heading: 0.0 };
+    let start = CameraPose {
+        pos: [1.5, 4.5],
+        heading: 0.0,
+    };
     let mut planner: Planner<32, 20> = Planner::new(map, cfg, start);
     let mut pose = start;
     let mut poses = vec![];
@@ -89,7 +115,10 @@ fn golden_run(map: MtrMap) -> Vec<CameraPose> {
         let seen: Vec<TargetObs> = walkers
             .iter()
             .filter(|w| mtr_runtime::sees(&map, &pose, &cfg.view, w.pos))
-            .map(|w| TargetObs { pos: w.pos, vel: w.vel })
+            .map(|w| TargetObs {
+                pos: w.pos,
+                vel: w.vel,
+            })
             .collect();
         pose = planner.step(&seen, 12).pose;
         poses.push(pose);
@@ -101,7 +130,16 @@ fn golden_run(map: MtrMap) -> Vec<CameraPose> {
 }
 
 fn bits(p: &[CameraPose]) -> String {
-    p.iter().map(|c| format!("{:08x} {:08x} {:08x}\n", c.pos[0].to_bits(), c.pos[1].to_bits(), c.heading.to_bits())).collect()
+    p.iter()
+        .map(|c| {
+            format!(
+                "{:08x} {:08x} {:08x}\n",
+                c.pos[0].to_bits(),
+                c.pos[1].to_bits(),
+                c.heading.to_bits()
+            )
+        })
+        .collect()
 }
 
 #[test]
