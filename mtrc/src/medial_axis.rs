@@ -46,14 +46,22 @@
 //!    dead-end fork shrinks to a centred end instead of bending into one
 //!    corner), except that when every edge of a junction is such a spur the
 //!    longest stays, so no skeleton vanishes. Dead-end corridors (constant
-//!    clearance, `L` large) are kept.
+//!    clearance, `L` large) are kept, and so is a spur whose clearance dips
+//!    more than one cell below its end's (a room behind a door).
 //! 5. **Graph.** Skeleton cells with ≥ 3 skeleton 4-neighbours are junction
 //!    cells; 4-adjacent junction cells form one junction node (placed at its
 //!    cell of largest clearance), and a 2-neighbour cell between two
 //!    different junction nodes joins them (at most once per pair, so no loop
 //!    is lost); cells with one neighbour are end nodes; chains of
 //!    2-neighbour cells between nodes are edges; a closed chain with no node
-//!    becomes one edge from and to a [`NodeKind::Loop`] node. Each edge's
+//!    gets two [`NodeKind::Loop`] nodes half-way apart and becomes two open
+//!    edges ([`MaParams::split_loops`]; one closed edge on a single Loop node
+//!    when off), so that no cell sees its path across a seam at s = 0 = 1;
+//!    an edge that leaves a junction and returns to it is split the same way.
+//! 6. **Long edges are split** into pieces no longer than
+//!    [`MaParams::max_edge_length`] (default 16 world units) at degree-2
+//!    Loop nodes, after the spur rounds. An MTR is the set of cells that see
+//!    one connected piece of its path; on shorter paths more cells qualify. Each edge's
 //!    cells form a 4-connected chain ([`MedialAxis::edge_cells`]); its
 //!    polyline runs through the centres of those cells with the corner cell
 //!    of each staircase step left out ([`MedialAxis::polyline_cells`]), so
@@ -103,6 +111,21 @@ pub struct MaParams {
     /// corner that the junction sees anyway. [Unit: dimensionless, ≥ 0;
     /// `spur_factor = spur_taper = 0` keeps every spur]
     pub spur_taper: f64,
+    /// Split a closed loop that has no junction into two edges between two
+    /// [`NodeKind::Loop`] nodes half-way apart (default `true`). A supporting
+    /// path is parameterized on [0, 1]; on one closed edge, a cell that sees
+    /// the part of the loop across the seam would see two pieces, [0, a] and
+    /// [b, 1], and could not join that MTR. `false` gives one closed edge
+    /// from and to a single Loop node.
+    pub split_loops: bool,
+    /// Edges longer than this are split into pieces of about equal length
+    /// at degree-2 [`NodeKind::Loop`] nodes (default 16). Shorter supporting
+    /// paths are seen in one piece by more cells and cost fewer sight tests
+    /// per cell: with 16, `mtrc compile` coverage went from 94.1 % to 99.5 %
+    /// on brc202d and from 96.6 % to 99.96 % on AR0011SR, whose compile went
+    /// from 24 s to 3 s (see `docs/design/medial-axis.md`).
+    /// [Unit: world units; 0 = no splitting]
+    pub max_edge_length: f64,
 }
 
 impl Default for MaParams {
@@ -123,13 +146,15 @@ pub struct MaParamsError {
 
 impl MaParams {
     /// The defaults for a given λ: `min_obstacle = λ`, `spur_factor = 1`,
-    /// `spur_taper = 1.5`.
+    /// `spur_taper = 1.5`, `split_loops`, `max_edge_length = 16`.
     pub fn from_lambda(lambda: f64) -> MaParams {
         MaParams {
             lambda,
             min_obstacle: lambda,
             spur_factor: 1.0,
             spur_taper: 1.5,
+            split_loops: true,
+            max_edge_length: 16.0,
         }
     }
 
@@ -140,6 +165,7 @@ impl MaParams {
             ("min_obstacle", self.min_obstacle),
             ("spur_factor", self.spur_factor),
             ("spur_taper", self.spur_taper),
+            ("max_edge_length", self.max_edge_length),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(MaParamsError { name, value });
@@ -168,6 +194,12 @@ impl MaParams {
                 self.spur_taper
             } else {
                 1.5
+            },
+            split_loops: self.split_loops,
+            max_edge_length: if ok(self.max_edge_length) {
+                self.max_edge_length
+            } else {
+                16.0
             },
         }
     }
@@ -348,7 +380,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
     let (skel, ridge, work_df) = loop {
         let ignored = |i: usize| grid.blocked[i] && ignore_comp[comp[i] as usize];
         let any_ignored = ignore_comp.iter().any(|&b| b);
-        let work_grid;
+        let mut work_grid = None;
         let work_df_owned;
         let work_df: &DistanceField = if any_ignored {
             let mut g = grid.clone();
@@ -357,14 +389,15 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
                     *b = false;
                 }
             }
-            work_grid = g;
-            work_df_owned = distance_transform(&work_grid);
+            work_df_owned = distance_transform(&g);
+            work_grid = Some(g);
             &work_df_owned
         } else {
             df
         };
         let free = |i: usize| !grid.blocked[i];
-        let ridge = lambda_ridge(dims, work_df, lambda_c, &grid.blocked);
+        let walls: &[bool] = work_grid.as_ref().map_or(&grid.blocked, |g| &g.blocked);
+        let ridge = lambda_ridge(dims, work_df, lambda_c, &grid.blocked, walls);
         // Thinning keys: ignored obstacle cells first, then by clearance.
         let key: Vec<u64> = (0..n)
             .map(|i| {
@@ -400,7 +433,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
     remove_isolated(&mut skel, dims);
 
     // Step 4: spur pruning, then the final graph.
-    let mut ex = extract(grid, dims, &skel, &work_df);
+    let mut ex = extract(grid, dims, &skel, &work_df, params.split_loops);
     let spur_key: Vec<u64> = work_df.dist2.iter().map(|&d| d as u64 + 1).collect();
     for _round in 0..64 {
         if params.spur_factor <= 0.0 && params.spur_taper <= 0.0 {
@@ -426,6 +459,17 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
             let end = if j == e.a { e.b } else { e.a };
             let r_j = work_df.dist2[ex.node_cells[j as usize] as usize].sqrt() * cs;
             let r_end = work_df.dist2[ex.node_cells[end as usize] as usize].sqrt() * cs;
+            // A spur that passes a bottleneck narrower than its end leads
+            // into a chamber (a room behind a door): never a spur to drop.
+            let r_min = ex.edge_cells[ei]
+                .iter()
+                .map(|&c| work_df.dist2[c as usize])
+                .fold(f64::INFINITY, f64::min)
+                .sqrt()
+                * cs;
+            if r_min < r_end - cs {
+                continue;
+            }
             if e.length < params.spur_factor * r_j + r_end
                 || e.length < params.spur_taper * (r_j - r_end)
             {
@@ -457,7 +501,10 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
         }
         thin(&mut skel, dims, &spur_key, None, true, &simple);
         remove_isolated(&mut skel, dims);
-        ex = extract(grid, dims, &skel, &work_df);
+        ex = extract(grid, dims, &skel, &work_df, params.split_loops);
+    }
+    if params.max_edge_length > 0.0 {
+        ex = split_long_edges(grid, ex, params.max_edge_length);
     }
 
     MedialAxis {
@@ -526,13 +573,35 @@ fn obstacle_components(grid: &Grid, d: Dims) -> (Vec<u32>, Vec<ObstacleBox>) {
 }
 
 /// Step 2: λ-medial ridge cells (see the module docs).
-fn lambda_ridge(d: Dims, df: &DistanceField, lambda_c: f64, blocked: &[bool]) -> Vec<bool> {
+///
+/// The feature transform gives one nearest obstacle cell per cell, so in a
+/// corridor one cell wide (no free pair across it) the pair test never
+/// fires. There the cell's nearest obstacle points are its blocked
+/// 4-neighbours (all at distance 1), so a cell at distance 1 with blocked
+/// cells on two opposite sides (walls 2 apart) is a ridge cell when
+/// 2 ≥ 2λ — the λ-medial axis rule with the cell's whole projection set.
+/// `blocked`: the real obstacles (ridge cells are free); `walls`: the
+/// obstacles the distance field was computed for (ignored ones left out).
+fn lambda_ridge(
+    d: Dims,
+    df: &DistanceField,
+    lambda_c: f64,
+    blocked: &[bool],
+    walls: &[bool],
+) -> Vec<bool> {
     let n = d.w * d.h;
     let mut ridge = vec![false; n];
     let min_sep2 = 4.0 * lambda_c * lambda_c;
+    let wall = |j: Option<usize>| j.is_none_or(|j| walls[j]);
     for i in 0..n {
         if blocked[i] {
             continue;
+        }
+        if df.dist2[i] == 1.0
+            && 4.0 >= min_sep2
+            && ((wall(d.nb(i, 0)) && wall(d.nb(i, 4))) || (wall(d.nb(i, 2)) && wall(d.nb(i, 6))))
+        {
+            ridge[i] = true;
         }
         let (pc, pr) = ((i % d.w) as i64, (i / d.w) as i64);
         let fp = df.feature[i];
@@ -565,8 +634,8 @@ fn lambda_ridge(d: Dims, df: &DistanceField, lambda_c: f64, blocked: &[bool]) ->
     ridge
 }
 
-/// Distance-ordered homotopic thinning of `fg` (8-connected foreground,
-/// 4-connected background, outside = background): removes simple cells in
+/// Distance-ordered homotopic thinning of `fg` (4-connected foreground,
+/// 8-connected background, outside = background): removes simple cells in
 /// increasing `(key, index)` order, never an `anchor` cell, and never an end
 /// cell (one neighbour) when `keep_ends`. On return no removable cell is left.
 fn thin(
@@ -608,13 +677,16 @@ fn thin(
         levels.dedup();
         (Vec::new(), levels)
     };
-    let level_of = |i: usize| {
-        if dense {
-            rank[key[i] as usize] as usize
-        } else {
-            levels.partition_point(|&k| k < key[i])
-        }
-    };
+    // Level of every foreground cell, once (cells only ever leave `fg`).
+    let lvl: Vec<u32> = (0..n)
+        .map(|i| match (fg[i], dense) {
+            (false, _) => 0,
+            (true, true) => rank[key[i] as usize],
+            (true, false) => levels.partition_point(|&k| k < key[i]) as u32,
+        })
+        .collect();
+    drop(rank);
+    let level_of = |i: usize| lvl[i] as usize;
     let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); levels.len()];
     let mut inq = vec![false; n];
     for i in 0..n {
@@ -690,7 +762,13 @@ struct Extracted {
 }
 
 /// Step 5: graph of the skeleton (see the module docs).
-fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted {
+fn extract(
+    grid: &Grid,
+    d: Dims,
+    skel: &[bool],
+    df: &DistanceField,
+    split_loops: bool,
+) -> Extracted {
     let n = d.w * d.h;
     let deg: Vec<u8> = (0..n)
         .map(|i| {
@@ -841,23 +919,12 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
         path
     };
 
-    let push_edge = |a: u32, b: u32, cells: Vec<u32>, out: &mut EdgeOut| {
-        let vcells = cut_corners(&cells, d.w);
-        let polyline: Vec<Point> = vcells.iter().map(|&c| center(c)).collect();
-        let length = polyline
-            .windows(2)
-            .map(|s| ((s[1][0] - s[0][0]).powi(2) + (s[1][1] - s[0][1]).powi(2)).sqrt())
-            .sum();
-        out.edges.push(MaEdge {
-            a,
-            b,
-            polyline,
-            length,
-        });
-        out.edge_cells.push(cells);
-        out.polyline_cells.push(vcells);
-    };
+    let push_edge =
+        |a: u32, b: u32, cells: Vec<u32>, out: &mut EdgeOut| push_edge_to(grid, a, b, cells, out);
 
+    // Edges that leave a node and come back to it (a loop through one
+    // junction), split below like loops without a junction.
+    let mut self_loops: Vec<(u32, Vec<u32>)> = Vec::new();
     for nid in 0..nodes.len() as u32 {
         let rep = node_cells[nid as usize];
         for &u in &clusters[nid as usize] {
@@ -904,10 +971,30 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
                 if let Some(e) = end {
                     let m = node_of[e];
                     cells.extend(cluster_path(m, e as u32, node_cells[m as usize], &node_of));
-                    push_edge(nid, m, cells, &mut out);
+                    if m == nid && split_loops && cells.len() >= 5 {
+                        self_loops.push((nid, cells));
+                    } else {
+                        push_edge(nid, m, cells, &mut out);
+                    }
                 }
             }
         }
+    }
+
+    for (nid, mut cells) in self_loops {
+        let mid = cells.len() / 2;
+        let id2 = nodes.len() as u32;
+        let mc = cells[mid];
+        nodes.push(MaNode {
+            pos: center(mc),
+            kind: NodeKind::Loop,
+        });
+        node_cells.push(mc);
+        node_of[mc as usize] = id2;
+        let second = cells[mid..].to_vec();
+        cells.truncate(mid + 1);
+        push_edge(nid, id2, cells, &mut out);
+        push_edge(id2, nid, second, &mut out);
     }
 
     // Closed chains with no node: one Loop node each.
@@ -947,7 +1034,24 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
         }
         if closed {
             cells.push(s as u32);
-            push_edge(id, id, cells, &mut out);
+            if split_loops && cells.len() >= 5 {
+                // Two Loop nodes half-way apart, two open edges.
+                let mid = cells.len() / 2;
+                let id2 = nodes.len() as u32;
+                let mc = cells[mid];
+                nodes.push(MaNode {
+                    pos: center(mc),
+                    kind: NodeKind::Loop,
+                });
+                node_cells.push(mc);
+                node_of[mc as usize] = id2;
+                let second = cells[mid..].to_vec();
+                cells.truncate(mid + 1);
+                push_edge(id, id2, cells, &mut out);
+                push_edge(id2, id, second, &mut out);
+            } else {
+                push_edge(id, id, cells, &mut out);
+            }
         }
     }
 
@@ -956,6 +1060,84 @@ fn extract(grid: &Grid, d: Dims, skel: &[bool], df: &DistanceField) -> Extracted
             nodes,
             edges: out.edges,
         },
+        edge_cells: out.edge_cells,
+        polyline_cells: out.polyline_cells,
+        node_cells,
+        node_of,
+    }
+}
+
+/// Appends edge `a`–`b` through `cells` (a 4-connected chain): polyline
+/// with the staircase corners cut, and its length.
+fn push_edge_to(grid: &Grid, a: u32, b: u32, cells: Vec<u32>, out: &mut EdgeOut) {
+    let vcells = cut_corners(&cells, grid.width as usize);
+    let polyline: Vec<Point> = vcells
+        .iter()
+        .map(|&c| grid.center(c % grid.width, c / grid.width))
+        .collect();
+    let length = polyline
+        .windows(2)
+        .map(|s| ((s[1][0] - s[0][0]).powi(2) + (s[1][1] - s[0][1]).powi(2)).sqrt())
+        .sum();
+    out.edges.push(MaEdge {
+        a,
+        b,
+        polyline,
+        length,
+    });
+    out.edge_cells.push(cells);
+    out.polyline_cells.push(vcells);
+}
+
+/// Splits every edge longer than `max_len` (world units) into
+/// ⌈length / max_len⌉ pieces of about equal length, at new
+/// [`NodeKind::Loop`] (degree-2 split) nodes on its cells.
+fn split_long_edges(grid: &Grid, ex: Extracted, max_len: f64) -> Extracted {
+    let Extracted {
+        mut graph,
+        edge_cells,
+        polyline_cells: _,
+        mut node_cells,
+        mut node_of,
+    } = ex;
+    let mut out = EdgeOut::default();
+    let edges = core::mem::take(&mut graph.edges);
+    for (e, cells) in edges.into_iter().zip(edge_cells) {
+        let pieces = (e.length / max_len).ceil();
+        if pieces.is_nan() || pieces < 2.0 || cells.len() < 3 {
+            push_edge_to(grid, e.a, e.b, cells, &mut out);
+            continue;
+        }
+        // Split indices by arc length along the chain (unit steps).
+        let k = (pieces as usize).min(cells.len() - 1);
+        let last = cells.len() - 1;
+        let mut start = 0usize;
+        let mut from = e.a;
+        for p in 1..=k {
+            let (end, to) = if p == k {
+                (last, e.b)
+            } else {
+                let idx = (last * p / k).clamp(start + 1, last - 1);
+                let c = cells[idx];
+                let id = graph.nodes.len() as u32;
+                graph.nodes.push(MaNode {
+                    pos: grid.center(c % grid.width, c / grid.width),
+                    kind: NodeKind::Loop,
+                });
+                node_cells.push(c);
+                node_of[c as usize] = id;
+                (idx, id)
+            };
+            if end > start {
+                push_edge_to(grid, from, to, cells[start..=end].to_vec(), &mut out);
+            }
+            start = end;
+            from = to;
+        }
+    }
+    graph.edges = out.edges;
+    Extracted {
+        graph,
         edge_cells: out.edge_cells,
         polyline_cells: out.polyline_cells,
         node_cells,
@@ -1023,6 +1205,15 @@ pub(crate) mod tests {
             }
         }
         g
+    }
+
+    fn block_free(g: &mut Grid, c0: u32, r0: u32, c1: u32, r1: u32) {
+        for r in r0..=r1 {
+            for c in c0..=c1 {
+                let i = g.index(c, r);
+                g.blocked[i] = false;
+            }
+        }
     }
 
     pub(crate) fn block(g: &mut Grid, c0: u32, r0: u32, c1: u32, r1: u32) {
@@ -1297,10 +1488,24 @@ pub(crate) mod tests {
         touches.iter().filter(|&&t| !t).count() as u32
     }
 
+    /// Defaults without long-edge splitting, for tests of the graph's shape.
+    fn unsplit() -> MaParams {
+        MaParams {
+            max_edge_length: 0.0,
+            ..MaParams::default()
+        }
+    }
+
     fn run(grid: &Grid, params: &MaParams) -> MedialAxis {
         let df = distance_transform(grid);
         let ma = medial_axis(grid, &df, params);
         check_invariants(grid, &ma);
+        if params.split_loops {
+            assert!(
+                ma.graph.edges.iter().all(|e| e.a != e.b),
+                "closed edge left"
+            );
+        }
         ma
     }
 
@@ -1308,7 +1513,7 @@ pub(crate) mod tests {
     fn straight_corridor_is_one_centred_edge() {
         // Free rows 1..=7 (centre row 4), columns 1..=58.
         let g = room(60, 9);
-        let ma = run(&g, &MaParams::default());
+        let ma = run(&g, &unsplit());
         assert_eq!(ma.graph.edges.len(), 1, "{:?}", ma.graph.nodes);
         assert_eq!(ma.graph.nodes.len(), 2);
         assert!(ma.graph.nodes.iter().all(|n| n.kind == NodeKind::End));
@@ -1368,6 +1573,180 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn narrow_dead_end_corridors_keep_their_axis() {
+        // A room (rows 1..=10) with four one-cell-wide dead-end corridors of
+        // length 12 going up from its top wall, and one 2 wide.
+        let mut g = Grid::new_free(40, 26, 1.0, [0.0, 0.0]);
+        g.blocked.iter_mut().for_each(|b| *b = true);
+        for r in 13..25 {
+            for c in 1..39 {
+                let i = g.index(c, r);
+                g.blocked[i] = false;
+            }
+        }
+        let corridors: [(u32, u32); 5] = [(5, 5), (12, 12), (20, 20), (28, 28), (33, 34)];
+        for &(c0, c1) in &corridors {
+            for r in 1..13 {
+                for c in c0..=c1 {
+                    let i = g.index(c, r);
+                    g.blocked[i] = false;
+                }
+            }
+        }
+        let ma = run(&g, &MaParams::default());
+        assert_eq!(cycle_rank(&ma.graph), 0);
+        for &(c0, c1) in &corridors {
+            // The skeleton reaches the corridor's last three rows.
+            let reached = (1..4).any(|r| (c0..=c1).any(|c| ma.skeleton[g.index(c, r)]));
+            assert!(reached, "corridor at column {c0} lost its axis");
+        }
+        // Every corridor end is an end node.
+        let ends = ma
+            .graph
+            .nodes
+            .iter()
+            .filter(|n| n.kind == NodeKind::End)
+            .count();
+        assert!(ends >= corridors.len());
+    }
+
+    #[test]
+    fn no_short_spur_survives() {
+        // Rooms with bumpy walls: every End–junction edge left must fail
+        // both spur rules (the clearance here is the plain distance field,
+        // as no obstacle is small enough to be ignored with these grids).
+        let mut rng = Rng::new(21);
+        for _case in 0..20 {
+            let mut g = room(70, 50);
+            for _ in 0..30 {
+                // Bumps on the walls and pillars of 3×3 or more.
+                let c = 1 + rng.below(66) as u32;
+                let r = 1 + rng.below(46) as u32;
+                let s = 2 + rng.below(3) as u32;
+                block(&mut g, c, r, (c + s).min(68), (r + s).min(48));
+            }
+            let p = unsplit();
+            let df = distance_transform(&g);
+            let ma = medial_axis(&g, &df, &p);
+            check_invariants(&g, &ma);
+            if ma.ignored_obstacles > 0 {
+                continue;
+            }
+            let gr = &ma.graph;
+            let mut deg = vec![0u32; gr.nodes.len()];
+            for e in &gr.edges {
+                deg[e.a as usize] += 1;
+                deg[e.b as usize] += 1;
+            }
+            for e in &gr.edges {
+                for (j, end) in [(e.a, e.b), (e.b, e.a)] {
+                    if deg[j as usize] >= 3
+                        && deg[end as usize] == 1
+                        && gr.nodes[end as usize].kind == NodeKind::End
+                    {
+                        let rj = df.dist(ma.node_cells[j as usize] as usize);
+                        let re = df.dist(ma.node_cells[end as usize] as usize);
+                        assert!(e.length >= p.spur_factor * rj + re, "short spur left");
+                        assert!(e.length >= p.spur_taper * (rj - re), "tapering spur left");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn finer_grid_same_topology() {
+        // The same room and pillars at cell size 1 and 0.5 (λ in world units).
+        let mut g = room(60, 40);
+        block(&mut g, 10, 10, 17, 17);
+        block(&mut g, 35, 20, 44, 30);
+        let mut f = Grid::new_free(120, 80, 0.5, [0.0, 0.0]);
+        for r in 0..80 {
+            for c in 0..120 {
+                let i = f.index(c, r);
+                f.blocked[i] = g.blocked[g.index(c / 2, r / 2)];
+            }
+        }
+        let a = run(&g, &MaParams::default());
+        let b = run(&f, &MaParams::default());
+        assert_eq!(cycle_rank(&a.graph), 2);
+        assert_eq!(cycle_rank(&b.graph), 2);
+        // Total length of the axis agrees within 15 %.
+        let len = |m: &MedialAxis| m.graph.edges.iter().map(|e| e.length).sum::<f64>();
+        let (la, lb) = (len(&a), len(&b));
+        assert!((la - lb).abs() < 0.15 * la, "{la} vs {lb}");
+    }
+
+    #[test]
+    fn a_pure_loop_is_split_in_two_open_edges() {
+        // Square room, square pillar: the corner spurs taper and go, leaving
+        // a loop with no junction.
+        let mut g = room(32, 32);
+        block(&mut g, 11, 11, 20, 20);
+        let ma = run(&g, &unsplit());
+        assert_eq!(cycle_rank(&ma.graph), 1);
+        assert_eq!(ma.graph.nodes.len(), 2, "{:?}", ma.graph.nodes);
+        assert!(ma.graph.nodes.iter().all(|n| n.kind == NodeKind::Loop));
+        assert_eq!(ma.graph.edges.len(), 2);
+        assert!(ma.graph.edges.iter().all(|e| e.a != e.b));
+        // The halves have about equal length.
+        let (l0, l1) = (ma.graph.edges[0].length, ma.graph.edges[1].length);
+        assert!((l0 - l1).abs() <= 2.0, "{l0} vs {l1}");
+        let one = MaParams {
+            split_loops: false,
+            ..unsplit()
+        };
+        let ma = run(&g, &one);
+        assert_eq!(ma.graph.nodes.len(), 1);
+        assert_eq!(ma.graph.edges.len(), 1);
+        let e = &ma.graph.edges[0];
+        assert_eq!(e.a, e.b);
+        assert_eq!(e.polyline.first(), e.polyline.last());
+    }
+
+    #[test]
+    fn a_loop_through_one_junction_is_split_too() {
+        // A pillar in a room with a long dead-end corridor: the loop around
+        // the pillar starts and ends at the corridor's junction.
+        let mut g = Grid::new_free(60, 32, 1.0, [0.0, 0.0]);
+        g.blocked.iter_mut().for_each(|b| *b = true);
+        block_free(&mut g, 1, 1, 30, 30);
+        block(&mut g, 11, 11, 20, 20);
+        block_free(&mut g, 31, 14, 58, 16);
+        let ma = run(&g, &unsplit());
+        assert_eq!(cycle_rank(&ma.graph), 1);
+        let one = MaParams {
+            split_loops: false,
+            ..unsplit()
+        };
+        let closed = run(&g, &one);
+        assert!(closed.graph.edges.iter().any(|e| e.a == e.b));
+        assert_eq!(ma.graph.edges.len(), closed.graph.edges.len() + 1);
+    }
+
+    #[test]
+    fn long_edges_split_on_request() {
+        let g = room(60, 9);
+        let p = MaParams {
+            max_edge_length: 10.0,
+            ..MaParams::default()
+        };
+        let whole = run(&g, &unsplit());
+        let ma = run(&g, &p);
+        let total = |m: &MedialAxis| m.graph.edges.iter().map(|e| e.length).sum::<f64>();
+        assert!(ma.graph.edges.len() >= (whole.graph.edges[0].length / 10.0).ceil() as usize);
+        assert!(ma.graph.edges.iter().all(|e| e.length <= 10.0 + 2.0));
+        assert!((total(&ma) - total(&whole)).abs() < 2.0 * ma.graph.edges.len() as f64);
+        assert_eq!(cycle_rank(&ma.graph), 0);
+        // Loops keep their cycle rank.
+        let mut g = room(40, 40);
+        block(&mut g, 17, 17, 22, 22);
+        let ma = run(&g, &p);
+        assert_eq!(cycle_rank(&ma.graph), 1);
+        assert!(ma.graph.edges.iter().all(|e| e.length <= 12.0));
+    }
+
+    #[test]
     fn separate_rooms_give_separate_components() {
         let mut g = room(60, 30);
         block(&mut g, 30, 0, 31, 29); // a full wall
@@ -1397,6 +1776,16 @@ pub(crate) mod tests {
             };
             let ma = run(&g, &keep_all);
             assert_eq!(cycle_rank(&ma.graph), holes(&g) as i64, "case {case}");
+            let split = MaParams {
+                max_edge_length: 4.0,
+                ..MaParams::default()
+            };
+            let ma3 = run(&g, &split);
+            assert_eq!(
+                cycle_rank(&ma3.graph),
+                holes(&g) as i64 - ma3.ignored_obstacles as i64,
+                "case {case}, split"
+            );
             let ma2 = run(&g, &MaParams::default());
             assert_eq!(
                 cycle_rank(&ma2.graph),
@@ -1419,6 +1808,8 @@ pub(crate) mod tests {
             min_obstacle: -1.0,
             spur_factor: f64::INFINITY,
             spur_taper: -0.5,
+            split_loops: true,
+            max_edge_length: f64::NAN,
         };
         assert!(bad.validate().is_err());
         assert_eq!(medial_axis(&g, &df, &bad), medial_axis(&g, &df, &p));

@@ -30,7 +30,7 @@ fn main() {
     let (w, h) = (map.width(), map.height());
     let centre = map.cell_center((h / 2) * w + w / 2);
     let cell = (0..w * h)
-        .filter(|&c| map.is_free(c) && map.entries(c).len() > 0)
+        .filter(|&c| map.is_free(c) && map.entries(c).next().is_some())
         .min_by(|&a, &b| {
             let d = |c: u32| {
                 let p = map.cell_center(c);
@@ -43,7 +43,13 @@ fn main() {
         return;
     };
     let p = map.cell_center(cell);
-    println!("point ({:.2}, {:.2}) is in cell {} (free: {})", p[0], p[1], cell, map.is_free(cell));
+    println!(
+        "point ({:.2}, {:.2}) is in cell {} (free: {})",
+        p[0],
+        p[1],
+        cell,
+        map.is_free(cell)
+    );
     for e in map.entries(cell) {
         let a = map.path_point(e.mtr, e.s);
         let b = map.path_point(e.mtr, e.t);
