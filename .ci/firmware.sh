@@ -17,6 +17,8 @@ fi
 
 # The embedded map and its expected values must match the host's runtime.
 cargo test -q -p mtr-tests --test firmware_expected
+# ... and so must the planner's golden digest (engineer D).
+cargo test -q -p mtr-tests --test planner_firmware
 
 (cd firmware && cargo build --release)
 elf=firmware/target/thumbv7em-none-eabihf/release/mtr-firmware-check

@@ -23,6 +23,7 @@ pub mod map;
 pub mod planner;
 pub mod predict;
 pub mod route;
+pub mod scenario;
 
 pub use camera::{CameraPose, View, sees};
 pub use map::{Entries, Entry, MtrMap};

@@ -4,6 +4,8 @@ use mtr_runtime::MtrMap;
 
 pub mod lookups;
 pub mod los;
+pub mod planner;
+mod planner_expected;
 
 /// A mismatch: which item (index into its expected table) and what.
 #[derive(Debug)]
@@ -39,6 +41,10 @@ pub const ALL: &[Check] = &[
     Check {
         name: "line of sight",
         run: los::run,
+    },
+    Check {
+        name: "planner golden scenario",
+        run: planner::run,
     },
 ];
 

@@ -1,0 +1,136 @@
+//! A deterministic scripted scenario for golden tests, runnable on the host
+//! and on the firmware (no_std, no alloc), so that both can check that the
+//! planner gives the same camera poses bit for bit.
+//!
+//! **In:** a map, a frame count. **Out:** one [`StepOutput`] per frame (via
+//! a callback). The script: a group of [`GROUP`] targets whose centre walks
+//! along the supporting path of MTR 0 from one end to the other and back at
+//! 90 % of v_T^max; each target steers toward centre + its fixed offset,
+//! moves with [`crate::predict::advance`] (so stays in free space), and the
+//! camera (a `Planner<16, 20>` with [`config`]) sees by the shared
+//! [`crate::sees`] rule. Any map works; one without MTRs gives a standing
+//! group at the map's centre.
+
+use crate::camera::{CameraPose, View, sees};
+use crate::map::MtrMap;
+use crate::planner::{Planner, PlannerConfig, StepOutput, TargetObs};
+use crate::predict::{advance, clip_speed};
+
+/// Group size of the scenario.
+pub const GROUP: usize = 8;
+
+/// The scenario's planner configuration, scaled by the map's cell size.
+pub fn config(map: &MtrMap) -> PlannerConfig {
+    let cs = map.cell_size();
+    PlannerConfig {
+        horizon: 20,
+        dt: 0.1,
+        camera_speed: 20.0 * cs,
+        target_speed: 10.0 * cs,
+        view: View {
+            angle: 1.6,
+            r_near: 0.0,
+            r_far: 25.0 * cs,
+        },
+        ghosts: true,
+        unlimited_speed: false,
+    }
+}
+
+/// Run `frames` frames, calling `each(frame, &output)` after every step.
+pub fn run<F: FnMut(u32, &StepOutput)>(map: MtrMap, frames: u32, mut each: F) {
+    let cfg = config(&map);
+    let cs = map.cell_size();
+    let len = map.path_length(0);
+    let has_path = map.mtr_count() > 0 && len > 0.0;
+    let centre_at = |s: f32| {
+        if has_path {
+            map.path_point(0, s)
+        } else {
+            let o = map.origin();
+            [
+                o[0] + 0.5 * cs * map.width() as f32,
+                o[1] + 0.5 * cs * map.height() as f32,
+            ]
+        }
+    };
+    let ds = if has_path {
+        0.9 * cfg.target_speed * cfg.dt / len
+    } else {
+        0.0
+    };
+    let mut offs = [[0.0f32; 2]; GROUP];
+    for (k, o) in offs.iter_mut().enumerate() {
+        *o = [
+            ((k % 3) as f32 - 1.0) * 0.8 * cs,
+            ((k / 3) as f32 - 1.0) * 0.8 * cs,
+        ];
+    }
+    let c0 = centre_at(0.0);
+    let mut pos = [c0; GROUP];
+    let mut vel = [[0.0f32; 2]; GROUP];
+    let start = CameraPose {
+        pos: c0,
+        heading: 0.0,
+    };
+    let mut planner: Planner<16, 20> = Planner::new(map, cfg, start);
+    let mut pose = start;
+    let (mut s, mut dir) = (0.0f32, 1.0f32);
+    let mut seen = [TargetObs::default(); GROUP];
+    for f in 0..frames {
+        let mut n = 0;
+        for k in 0..GROUP {
+            if sees(&map, &pose, &cfg.view, pos[k]) {
+                seen[n] = TargetObs {
+                    pos: pos[k],
+                    vel: vel[k],
+                };
+                n += 1;
+            }
+        }
+        let out = planner.step(&seen[..n], GROUP as u32);
+        pose = out.pose;
+        each(f, &out);
+        // Move the group.
+        s += dir * ds;
+        if s >= 1.0 {
+            s = 1.0;
+            dir = -1.0;
+        } else if s <= 0.0 {
+            s = 0.0;
+            dir = 1.0;
+        }
+        let c = centre_at(s);
+        for k in 0..GROUP {
+            let goal = [c[0] + offs[k][0], c[1] + offs[k][1]];
+            let v = clip_speed(
+                [
+                    (goal[0] - pos[k][0]) / cfg.dt,
+                    (goal[1] - pos[k][1]) / cfg.dt,
+                ],
+                cfg.target_speed,
+            );
+            let (p, v) = advance(&map, pos[k], v, cfg.dt);
+            pos[k] = p;
+            vel[k] = v;
+        }
+    }
+}
+
+/// FNV-1a 32 over the bits of every pose (x, y, heading), frame by frame.
+pub fn digest(map: MtrMap, frames: u32) -> u32 {
+    let mut h: u32 = 0x811c_9dc5;
+    run(map, frames, |_, out| {
+        for w in [
+            out.pose.pos[0].to_bits(),
+            out.pose.pos[1].to_bits(),
+            out.pose.heading.to_bits(),
+        ] {
+            for b in w.to_le_bytes() {
+                h ^= u32::from(b);
+                h = h.wrapping_mul(0x0100_0193);
+            }
+        }
+    });
+    h
+}
