@@ -88,7 +88,34 @@ pub fn svg(
         o[1],
         1.0 / scale
     );
-    let _ = write!(s, r##"<g fill="#333">"##);
+    let n = frames.len().max(1);
+    let total = n as f32 * seconds_per_frame;
+    let tr = 0.35 * cs;
+    // View cones first, then the obstacles over them, then the rest.
+    for (i, f) in frames.iter().enumerate() {
+        let a = i as f32 / n as f32;
+        let b = (i + 1) as f32 / n as f32;
+        // Frame 0 is visible by default, so a static viewer shows it.
+        if i == 0 {
+            let _ = write!(
+                s,
+                r#"<g visibility="visible"><animate attributeName="visibility" values="visible;hidden" keyTimes="0;{b:.5}" dur="{total:.2}s" repeatCount="indefinite" calcMode="discrete"/>"#
+            );
+        } else {
+            let _ = write!(
+                s,
+                r#"<g visibility="hidden"><animate attributeName="visibility" values="hidden;visible;hidden" keyTimes="0;{a:.5};{b:.5}" dur="{total:.2}s" repeatCount="indefinite" calcMode="discrete"/>"#
+            );
+        }
+        let _ = write!(
+            s,
+            r##"<path d="{}" fill="#e74c3c" fill-opacity="0.13" stroke="#e74c3c" stroke-width="{:.3}"/>"##,
+            cone_path(f.pose.pos, f.pose.heading, view),
+            0.08 * cs
+        );
+        s.push_str("</g>\n");
+    }
+    let _ = write!(s, r##"<g fill="#333" shape-rendering="crispEdges">"##);
     for (r, c0, c1) in obstacle_runs(env) {
         let _ = write!(
             s,
@@ -100,22 +127,21 @@ pub fn svg(
         );
     }
     s.push_str("</g>\n");
-    let n = frames.len().max(1);
-    let total = n as f32 * seconds_per_frame;
-    let tr = 0.35 * cs;
     for (i, f) in frames.iter().enumerate() {
         let a = i as f32 / n as f32;
         let b = (i + 1) as f32 / n as f32;
-        let _ = write!(
-            s,
-            r#"<g visibility="hidden"><animate attributeName="visibility" values="hidden;visible;hidden" keyTimes="0;{a:.5};{b:.5}" dur="{total:.2}s" repeatCount="indefinite" calcMode="discrete"/>"#
-        );
-        let _ = write!(
-            s,
-            r##"<path d="{}" fill="#e74c3c" fill-opacity="0.13" stroke="#e74c3c" stroke-width="{:.3}"/>"##,
-            cone_path(f.pose.pos, f.pose.heading, view),
-            0.08 * cs
-        );
+        // Frame 0 is visible by default, so a static viewer shows it.
+        if i == 0 {
+            let _ = write!(
+                s,
+                r#"<g visibility="visible"><animate attributeName="visibility" values="visible;hidden" keyTimes="0;{b:.5}" dur="{total:.2}s" repeatCount="indefinite" calcMode="discrete"/>"#
+            );
+        } else {
+            let _ = write!(
+                s,
+                r#"<g visibility="hidden"><animate attributeName="visibility" values="hidden;visible;hidden" keyTimes="0;{a:.5};{b:.5}" dur="{total:.2}s" repeatCount="indefinite" calcMode="discrete"/>"#
+            );
+        }
         if f.path.len() >= 2 {
             let pts: Vec<String> = f
                 .path
