@@ -353,6 +353,20 @@ mod tests {
     }
 
     #[test]
+    fn same_result_with_one_and_two_threads() {
+        let mut rng = Rng::new(13);
+        let g = random_grid(&mut rng, 300, 200, 4);
+        let run = |t: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .unwrap()
+                .install(|| distance_transform(&g))
+        };
+        assert_eq!(run(1), run(2));
+    }
+
+    #[test]
     fn deterministic() {
         let mut rng = Rng::new(3);
         let g = random_grid(&mut rng, 130, 70, 5);
