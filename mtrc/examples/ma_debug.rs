@@ -17,7 +17,8 @@ use mtrc::map::Grid;
 use mtrc::medial_axis::{MaParams, medial_axis};
 use mtrc::model::NodeKind;
 use mtrc::read::{ReadOptions, read_map};
-use std::time::{Duration, Instant};
+use core::time::Duration;
+use std::time::Instant;
 
 fn read(path: &str) -> Result<Grid, String> {
     let p = std::path::Path::new(path);
