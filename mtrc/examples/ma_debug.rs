@@ -12,12 +12,12 @@
 //! becomes S×S cells of 1/S the size; λ stays in world units) to measure how
 //! time grows.
 
+use core::time::Duration;
 use mtrc::distance::distance_transform;
 use mtrc::map::Grid;
 use mtrc::medial_axis::{MaParams, medial_axis};
 use mtrc::model::NodeKind;
 use mtrc::read::{ReadOptions, read_map};
-use core::time::Duration;
 use std::time::Instant;
 
 fn read(path: &str) -> Result<Grid, String> {
