@@ -260,6 +260,8 @@ pub struct Planner<'m, const N: usize, const H: usize> {
     n_slots: usize,
     /// Chosen sub-intervals per slot and step, and the plan's prefix length.
     sub: [[(f32, f32); H]; SLOTS],
+    /// Targets with an interval, per slot and step (bound for pruning).
+    cnt: [[u16; H]; SLOTS],
     bins: [i32; BINS + 1],
     lp: Lp<H, H>,
     /// The current plan (parameters on `plan_mtr`), steps 1..plan_len.
@@ -331,6 +333,7 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
             slot_mtr: [u32::MAX; SLOTS],
             n_slots: 0,
             sub: [[EMPTY; H]; SLOTS],
+            cnt: [[0; H]; SLOTS],
             bins: [0; BINS + 1],
             lp: Lp::new(),
             plan_x: [0.0; H],
@@ -731,6 +734,7 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
             for i in 0..h {
                 self.iv[c][i][..n].fill(EMPTY);
             }
+            self.cnt[c][..h].fill(0);
         }
         self.group_foot = lin[0].0;
         self.group_tau = lin[0].2;
@@ -755,6 +759,9 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
                                 0.0
                             };
                             let (s, t) = (e.s.max(foot - rho), e.t.min(foot + rho));
+                            if self.iv[c][i][k].0 > self.iv[c][i][k].1 {
+                                self.cnt[c][i] += 1;
+                            }
                             self.iv[c][i][k] = if s <= t { (s, t) } else { (e.s, e.t) };
                         }
                     }
@@ -821,6 +828,16 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
             } else {
                 self.h
             };
+            // Bound: a switch plan sees at most every target with an
+            // interval, per step; skip it when that cannot beat staying.
+            let ub: u32 = self.cnt[0][..arrive]
+                .iter()
+                .chain(&self.cnt[c][arrive..self.h])
+                .map(|&v| u32::from(v))
+                .sum();
+            if ub <= score0 + 1 {
+                continue;
+            }
             let mut score = 0;
             let dir = if nb.a >= x0 { 1.0 } else { -1.0 };
             for i in 0..arrive.min(self.h) {

@@ -44,6 +44,22 @@ pub fn advance(map: &MtrMap, p: [f32; 2], v: [f32; 2], dt: f32) -> ([f32; 2], [f
     if !(len > 0.0) || !(cs > 0.0) {
         return (p, [0.0, 0.0]);
     }
+    // Fast path: a step of at most one cell per axis whose end cell is free
+    // and, when it goes to a diagonal neighbour, whose two side cells are
+    // free, only crosses free cells: no tunnelling, no sliding, so it is
+    // taken whole (the sub-steps would end at the same point up to rounding).
+    if dx.abs() <= cs && dy.abs() <= cs {
+        let q = [p[0] + dx, p[1] + dy];
+        if let (Some(cp), Some(cq)) = (map.cell_at(p), map.cell_at(q))
+            && map.is_free(cq)
+        {
+            let w = map.width();
+            let (px, py, qx, qy) = (cp % w, cp / w, cq % w, cq / w);
+            if px == qx || py == qy || (free_at(map, [q[0], p[1]]) && free_at(map, [p[0], q[1]])) {
+                return (q, v);
+            }
+        }
+    }
     let subs = libm::ceilf(len / (0.5 * cs)).clamp(1.0, 16.0);
     let h = dt / subs;
     let mut k = 0.0;
