@@ -5,7 +5,7 @@
 //!   byte, and its `mtrc inspect` text must equal `tests/golden/<name>.txt`.
 //!   `UPDATE_GOLDEN=1 cargo test -p mtr-tests --release --test golden`
 //!   rewrites them deliberately (review the diff of the `.txt` files).
-//! * For those maps and for the external game maps, the runtime's lookups
+//! * For those maps and for every external map, the runtime's lookups
 //!   on the written bytes are checked against the compiler's in-memory
 //!   `Compiled` for every cell (free flag, entry list with s, t within the
 //!   stated quantization), every MTR (path vertices, length, points at the
@@ -205,10 +205,12 @@ fn golden_bundled_maps() {
     }
 }
 
-/// The external game maps of the benchmarks, plus small ones. Skipped where
-/// the shared map set is absent.
+/// Every external map file the readers accept (all formats, default
+/// options; `TooLarge` ones at a coarser cell size as in
+/// `readers_external.rs`): compile → write → load → every lookup equals the
+/// compiler's result. Skipped where the shared map set is absent.
 #[test]
-fn roundtrip_external_game_maps() {
+fn roundtrip_every_external_map() {
     let dir = std::env::var_os("MTR_EXTERNAL_MAPS")
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from("/work/shared/maps/external"));
@@ -216,24 +218,40 @@ fn roundtrip_external_game_maps() {
         eprintln!("no shared external maps here; skipping");
         return;
     }
-    let names = [
-        "rtammisalo-tira-labra/AR0011SR.map",
-        "billshooting-motion-planning/battleground.map",
-        "kei18-mapf-ir/brc202d.map",
-        "kei18-mapf-ir/random-32-32-20.map",
-        "srikarg89-mwrp-cp3/maze-32-32-2.map",
-    ];
-    for n in names {
-        let p = dir.join(n);
-        if !p.is_file() {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flat_map(|d| std::fs::read_dir(d.unwrap().path()).into_iter().flatten())
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file() && p.extension().is_some_and(|e| e != "md" && e != "mesh"))
+        .collect();
+    files.sort();
+    let mut done = 0;
+    for p in &files {
+        let mut r = read_map(p, &ReadOptions::default());
+        if let Err(mtrc::error::ReadError::TooLarge { .. }) = r {
+            r = read_map(
+                p,
+                &ReadOptions {
+                    cell_size: Some(100.0),
+                    ..Default::default()
+                },
+            );
+        }
+        let Ok(map) = r else { continue };
+        // Bounded CI time: grids up to 512² cells (the benchmark size); the
+        // larger ones are covered by `cargo bench --bench format`'s loads.
+        if map.grid.len() > 512 * 512 {
+            eprintln!("skip {} ({} cells)", p.display(), map.grid.len());
             continue;
         }
-        let map = read_map(&p, &ReadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-        let c = mtrc::compile::compile(&map, &CompileParams::default())
-            .unwrap_or_else(|e| panic!("{e}"));
+        let t = std::time::Instant::now();
+        let c = match mtrc::compile::compile(&map, &CompileParams::default()) {
+            Ok(c) => c,
+            Err(e) => panic!("{}: {e}", p.display()),
+        };
         let bytes = mtrc::mtrfile::to_bytes(&c);
         check_lookups(&c, &bytes);
-        if c.grid.width <= 64 {
+        if c.grid.width <= 64 && c.grid.height <= 64 {
             let one = CompileParams {
                 threads: Some(1),
                 ..CompileParams::default()
@@ -241,10 +259,19 @@ fn roundtrip_external_game_maps() {
             let again = mtrc::mtrfile::to_bytes(&mtrc::compile::compile(&map, &one).unwrap());
             assert!(
                 again == bytes,
-                "{n}: .mtr bytes differ between thread counts"
+                "{}: .mtr bytes differ between thread counts",
+                p.display()
             );
         }
+        eprintln!(
+            "ok {} ({} cells, {:.1} s)",
+            p.display(),
+            map.grid.len(),
+            t.elapsed().as_secs_f64()
+        );
+        done += 1;
     }
+    assert!(done >= 15, "only {done} external maps round-tripped");
 }
 
 /// Small valid files that seed the fuzzer (`.ci/fuzz.sh`): the hand-built
