@@ -34,7 +34,10 @@
 //!    path or sight line through a diagonal pinch). So the result has exactly
 //!    one loop per (non-ignored) obstacle hole and stays connected inside each
 //!    free component, also through passages too narrow to carry ridge cells.
-//!    A second pass thins the anchors to one cell, keeping end points.
+//!    The first pass also keeps end cells of clearance below λ, so a
+//!    dead-end passage too narrow to carry a ridge keeps its centreline
+//!    (step 4 then judges it like any spur). A second pass thins the anchors
+//!    to one cell, keeping end points.
 //! 4. **Spurs.** An edge from an end node (clearance `r_e`) to a junction
 //!    (clearance `r_j`, graph degree ≥ 3) is dropped when its length `L`
 //!    satisfies `L < spur_factor·r_j + r_e` (it hardly leaves the junction's
@@ -409,8 +412,12 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
             })
             .collect();
         let mut fg: Vec<bool> = (0..n).map(|i| free(i) || ignored(i)).collect();
-        thin(&mut fg, dims, &key, Some(&ridge), false, &simple);
-        thin(&mut fg, dims, &key, None, true, &simple);
+        // Pass 1 keeps the ends of passages narrower than λ (clearance
+        // below λ), which carry no ridge: a dead-end corridor too narrow for
+        // the λ rule keeps its centreline, and step 4 decides about it.
+        let narrow = (lambda_c * lambda_c).ceil().min(u64::MAX as f64 / 2.0) as u64 + 1;
+        thin(&mut fg, dims, &key, Some(&ridge), narrow, &simple);
+        thin(&mut fg, dims, &key, None, u64::MAX, &simple);
         // A surviving ignored-obstacle cell: re-instate that obstacle, redo.
         let mut redo = false;
         for i in 0..n {
@@ -499,7 +506,7 @@ pub fn medial_axis(grid: &Grid, df: &DistanceField, params: &MaParams) -> Medial
                 }
             }
         }
-        thin(&mut skel, dims, &spur_key, None, true, &simple);
+        thin(&mut skel, dims, &spur_key, None, u64::MAX, &simple);
         remove_isolated(&mut skel, dims);
         ex = extract(grid, dims, &skel, &work_df, params.split_loops);
     }
@@ -637,13 +644,15 @@ fn lambda_ridge(
 /// Distance-ordered homotopic thinning of `fg` (4-connected foreground,
 /// 8-connected background, outside = background): removes simple cells in
 /// increasing `(key, index)` order, never an `anchor` cell, and never an end
-/// cell (one neighbour) when `keep_ends`. On return no removable cell is left.
+/// cell (one neighbour) whose key is in `1..keep_ends_below` (so `0` keeps
+/// no end, `u64::MAX` every end but key-0 cells). On return no removable
+/// cell is left.
 fn thin(
     fg: &mut [bool],
     d: Dims,
     key: &[u64],
     anchor: Option<&[bool]>,
-    keep_ends: bool,
+    keep_ends_below: u64,
     simple: &[bool; 256],
 ) {
     let n = d.w * d.h;
@@ -718,7 +727,7 @@ fn thin(
                 continue;
             }
             let m = d.mask(fg, i);
-            if !simple[m as usize] || (keep_ends && deg4(m) <= 1) {
+            if !simple[m as usize] || (deg4(m) <= 1 && key[i] >= 1 && key[i] < keep_ends_below) {
                 continue;
             }
             fg[i] = false;
@@ -1317,7 +1326,7 @@ pub(crate) mod tests {
             let key: Vec<u64> = (0..w * h).map(|_| rng.below(50)).collect();
             let before = topology(w, h, &fg);
             let d = Dims { w, h };
-            thin(&mut fg, d, &key, Some(&anchor), false, &simple);
+            thin(&mut fg, d, &key, Some(&anchor), 0, &simple);
             assert_eq!(topology(w, h, &fg), before, "case {case}");
             for i in 0..w * h {
                 assert!(!anchor[i] || fg[i], "anchor removed");
@@ -1325,7 +1334,7 @@ pub(crate) mod tests {
                     assert!(!simple[d.mask(&fg, i) as usize], "a simple cell is left");
                 }
             }
-            thin(&mut fg, d, &key, None, true, &simple);
+            thin(&mut fg, d, &key, None, u64::MAX, &simple);
             assert_eq!(topology(w, h, &fg), before, "case {case}, pass 2");
         }
     }
@@ -1608,6 +1617,12 @@ pub(crate) mod tests {
             .filter(|n| n.kind == NodeKind::End)
             .count();
         assert!(ends >= corridors.len());
+        // With λ = 2 they carry no ridge, but pass 1 keeps their ends.
+        let ma = run(&g, &MaParams::from_lambda(2.0));
+        for &(c0, c1) in &corridors {
+            let reached = (1..4).any(|r| (c0..=c1).any(|c| ma.skeleton[g.index(c, r)]));
+            assert!(reached, "λ = 2: corridor at column {c0} lost its axis");
+        }
     }
 
     #[test]
