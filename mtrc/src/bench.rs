@@ -27,6 +27,10 @@ pub struct BenchResult {
     pub phases: Vec<(String, f64)>,
     /// Median wall time of the whole compile. [Unit: s]
     pub total: f64,
+    /// Median CPU time (user + system, all threads) of one compile, when the
+    /// OS reports it (Linux `/proc/self/stat`). Unlike wall time it hardly
+    /// changes when other processes share the cores. [Unit: s]
+    pub cpu: Option<f64>,
     /// Statistics of the last compile.
     pub stats: CompileStats,
 }
@@ -53,12 +57,17 @@ pub fn bench_map(
 ) -> Result<BenchResult, CompileError> {
     let repeat = repeat.max(1);
     let mut totals = Vec::new();
+    let mut cpus = Vec::new();
     let mut per_phase: Vec<(String, Vec<f64>)> = Vec::new();
     let mut last = None;
     for _ in 0..repeat {
         let t = Instant::now();
+        let c0 = cpu_seconds();
         let c = compile(map, params)?;
         totals.push(t.elapsed().as_secs_f64());
+        if let (Some(a), Some(b)) = (c0, cpu_seconds()) {
+            cpus.push(b - a);
+        }
         for (i, (name, d)) in c.stats.phases.iter().enumerate() {
             if per_phase.len() <= i {
                 per_phase.push((name.clone(), Vec::new()));
@@ -80,8 +89,26 @@ pub fn bench_map(
             .map(|(n, mut v)| (n, median(&mut v)))
             .collect(),
         total: median(&mut totals),
+        cpu: if cpus.len() == repeat {
+            Some(median(&mut cpus))
+        } else {
+            None
+        },
         stats,
     })
+}
+
+/// CPU time used so far by this process (user + system), from
+/// `/proc/self/stat` (clock ticks at the Linux USER_HZ of 100). `None`
+/// elsewhere. [Unit: s]
+pub fn cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesized command name; utime, stime are 14, 15.
+    let rest = &s[s.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ut: f64 = f.get(11)?.parse().ok()?;
+    let st: f64 = f.get(12)?.parse().ok()?;
+    Some((ut + st) / 100.0)
 }
 
 /// `grid` resampled to `w × h` cells by nearest neighbour (cell size kept, so

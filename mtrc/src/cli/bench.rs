@@ -67,13 +67,14 @@ fn row(r: &BenchResult, extra: &str) -> String {
         .map(|(n, t)| format!("{n} {t:.3}"))
         .collect();
     format!(
-        "| {} | {}×{} | {} | {} | {:.3} | {:.2}% | {} | {}{} |",
+        "| {} | {}×{} | {} | {} | {:.3} | {} | {:.2}% | {} | {}{} |",
         r.name,
         r.width,
         r.height,
         r.free_cells,
         r.threads.map_or("default".to_string(), |t| t.to_string()),
         r.total,
+        r.cpu.map_or("-".to_string(), |c| format!("{c:.2}")),
         100.0 * r.stats.coverage(),
         r.stats.entries,
         phases.join(", "),
@@ -115,8 +116,10 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
         }
     );
     println!();
-    println!("| map | grid | free cells | threads | total s | coverage | entries | phases (s) |");
-    println!("|---|---|---|---|---|---|---|---|");
+    println!(
+        "| map | grid | free cells | threads | wall s | cpu s | coverage | entries | phases (s) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
     if !args.scale {
         for p in &paths {
             let map = load(p)?;
@@ -127,8 +130,9 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
             if args.speedup && args.threads != 1 {
                 let r1 = bench_map(&map, &params(1), args.repeat)?;
                 extra = format!(
-                    " ; 1 thread {:.3} s, speed-up {:.2}×",
+                    " ; 1 thread {:.3} s (cpu {}), speed-up {:.2}×",
                     r1.total,
+                    r1.cpu.map_or("-".to_string(), |c| format!("{c:.2}")),
                     r1.total / r.total.max(1e-12)
                 );
             }
@@ -138,6 +142,7 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
     }
     let base = load(&paths[0])?;
     let mut pts = Vec::new();
+    let mut cpu_pts = Vec::new();
     for side in [128u32, 256, 512, 1024] {
         let mut m = base.clone();
         m.grid = scale_grid(&base.grid, side, side);
@@ -146,11 +151,15 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
         let r = bench_map(&m, &params(args.threads), args.repeat)?;
         println!("{}", row(&r, ""));
         pts.push((r.free_cells as f64, r.total));
+        cpu_pts.push((r.free_cells as f64, r.cpu.unwrap_or(0.0)));
     }
     println!();
     match fit_exponent(&pts) {
-        Some(k) => println!("fitted exponent of total time vs free cells: {k:.2}"),
+        Some(k) => println!("fitted exponent of wall time vs free cells: {k:.2}"),
         None => println!("fitted exponent: not enough data"),
+    }
+    if let Some(k) = fit_exponent(&cpu_pts) {
+        println!("fitted exponent of cpu time vs free cells: {k:.2}");
     }
     Ok(())
 }
