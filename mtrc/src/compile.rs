@@ -61,7 +61,7 @@ pub enum CompileError {
 /// into equal pieces, each with its own MTR. [Unit: cells of arc length]
 /// Bounds the samples per path, so the per-cell work of the one-interval test
 /// is bounded and the compile time grows linearly with the free cells.
-pub const MAX_PATH_CELLS: f64 = 64.0;
+pub const MAX_PATH_CELLS: f64 = 32.0;
 /// Deepest halving of an edge in the split pass (pieces of 1/2^k of it).
 pub const MAX_SPLIT_LEVELS: u32 = 6;
 /// The split pass makes no piece shorter than this. [Unit: cells]

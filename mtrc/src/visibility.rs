@@ -51,7 +51,7 @@ pub const BUCKET_CELLS: u32 = 4;
 #[derive(Debug, Clone)]
 pub enum Visibility {
     /// Against the blocked cells (bitmap and Moving AI maps).
-    Grid(Grid),
+    Grid(GridLos),
     /// Against the exact polygons (polygon maps).
     Polygons(PolygonLos),
 }
@@ -61,15 +61,111 @@ impl Visibility {
     pub fn for_map(map: &Map) -> Visibility {
         match &map.polygons {
             Some(p) => Visibility::Polygons(PolygonLos::new(p, &map.grid)),
-            None => Visibility::Grid(map.grid.clone()),
+            None => Visibility::Grid(GridLos::new(&map.grid)),
         }
     }
 
     /// Can `a` see `b`? [Unit: world coordinates]
     pub fn los(&self, a: Point, b: Point) -> bool {
         match self {
-            Visibility::Grid(g) => grid_los(g, a, b),
+            Visibility::Grid(g) => g.los(a, b),
             Visibility::Polygons(p) => p.los(a, b),
+        }
+    }
+}
+
+/// The grid rule with the occupancy copied into a padded byte array (one
+/// blocked cell of border all round), so the DDA walks by index steps without
+/// bounds logic. Same answers as [`grid_los`] (tested).
+#[derive(Debug, Clone)]
+pub struct GridLos {
+    grid: Grid,
+    /// Padded width `width + 2`.
+    stride: i64,
+    /// 1 = blocked, padded. [Size: (width+2)·(height+2)]
+    cells: Vec<u8>,
+}
+
+impl GridLos {
+    /// Index `grid` for fast queries.
+    pub fn new(grid: &Grid) -> GridLos {
+        let stride = grid.width as i64 + 2;
+        let mut cells = vec![1u8; stride as usize * (grid.height as usize + 2)];
+        for r in 0..grid.height as usize {
+            for c in 0..grid.width as usize {
+                cells[(r + 1) * stride as usize + c + 1] =
+                    grid.blocked[r * grid.width as usize + c] as u8;
+            }
+        }
+        GridLos {
+            grid: grid.clone(),
+            stride,
+            cells,
+        }
+    }
+
+    /// Can `a` see `b`? The rule of [`grid_los`].
+    pub fn los(&self, a: Point, b: Point) -> bool {
+        let g = &self.grid;
+        let cs = g.cell_size;
+        let ax = (a[0] - g.origin[0]) / cs;
+        let ay = (a[1] - g.origin[1]) / cs;
+        let bx = (b[0] - g.origin[0]) / cs;
+        let by = (b[1] - g.origin[1]) / cs;
+        let dx = bx - ax;
+        let dy = by - ay;
+        let (w, h) = (g.width as f64, g.height as f64);
+        let inside = |x: f64, y: f64| x >= 0.0 && y >= 0.0 && x <= w && y <= h;
+        // The general case only; everything special goes to the plain version.
+        if !(inside(ax, ay) && inside(bx, by))
+            || dx == 0.0
+            || dy == 0.0
+            || ax.fract() == 0.0
+            || ay.fract() == 0.0
+        {
+            return grid_los(g, a, b);
+        }
+        let c = ax.floor() as i64;
+        let r = ay.floor() as i64;
+        let (sx, sy) = (
+            if dx > 0.0 { 1i64 } else { -1 },
+            if dy > 0.0 { 1i64 } else { -1 },
+        );
+        let (mut tx, ddx) = if dx > 0.0 {
+            (((c + 1) as f64 - ax) / dx, 1.0 / dx)
+        } else {
+            ((c as f64 - ax) / dx, -1.0 / dx)
+        };
+        let (mut ty, ddy) = if dy > 0.0 {
+            (((r + 1) as f64 - ay) / dy, 1.0 / dy)
+        } else {
+            ((r as f64 - ay) / dy, -1.0 / dy)
+        };
+        let stride = self.stride;
+        let (step_x, step_y) = (sx, sy * stride);
+        let mut i = (r + 1) * stride + c + 1;
+        let cells = &self.cells;
+        loop {
+            if cells[i as usize] != 0 {
+                return false;
+            }
+            if tx.min(ty) >= 1.0 - VERTEX_EPS {
+                return true;
+            }
+            if (tx - ty).abs() <= VERTEX_EPS {
+                if cells[(i + step_x) as usize] != 0 && cells[(i + step_y) as usize] != 0 {
+                    return false;
+                }
+                i += step_x + step_y;
+                tx += ddx;
+                ty += ddy;
+            } else if tx < ty {
+                i += step_x;
+                tx += ddx;
+            } else {
+                i += step_y;
+                ty += ddy;
+            }
         }
     }
 }
@@ -519,6 +615,41 @@ mod tests {
             let a = [rnd() * 16.0, rnd() * 16.0];
             let b = [rnd() * 16.0, rnd() * 16.0];
             assert_eq!(grid_los(&g, a, b), grid_los(&g, b, a), "{a:?} {b:?}");
+        }
+    }
+
+    #[test]
+    fn fast_grid_matches_plain() {
+        let mut s = 777u64;
+        let mut rnd = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut g = Grid::new_free(20, 13, 0.5, [1.0, -2.0]);
+        for b in g.blocked.iter_mut() {
+            *b = rnd() < 0.25;
+        }
+        let f = GridLos::new(&g);
+        for k in 0..20000 {
+            let p = |u: f64, v: f64| [1.0 + u * 10.0, -2.0 + v * 6.5];
+            // Mix of random points, cell centres and lattice points.
+            let (a, b) = match k % 3 {
+                0 => (p(rnd(), rnd()), p(rnd(), rnd())),
+                1 => {
+                    let q = |r: f64, n: f64| ((r * n).floor() + 0.5) / n;
+                    (
+                        p(q(rnd(), 20.0), q(rnd(), 13.0)),
+                        p(q(rnd(), 20.0), q(rnd(), 13.0)),
+                    )
+                }
+                _ => {
+                    let q = |r: f64, n: f64| (r * n).floor() / n;
+                    (p(q(rnd(), 20.0), q(rnd(), 13.0)), p(rnd(), rnd()))
+                }
+            };
+            assert_eq!(f.los(a, b), grid_los(&g, a, b), "{a:?} {b:?}");
         }
     }
 

@@ -8,7 +8,8 @@
 //!   polygon edge plus 7 points along the segment tested for lying strictly
 //!   inside an obstacle (even–odd per polygon);
 //! * its own sampling of π: at least 2000 samples, 8 per cell of length;
-//! * for sampled cells of every MTR (evenly spread, ≤ `PER_MTR`), the visible
+//! * for sampled cells of every MTR (evenly spread, about 8 per MTR
+//!   or `MTR_CHECK_PER_MTR`), the visible
 //!   samples must form one run (after ignoring pieces and gaps narrower than
 //!   the tolerance δ = one fast-path sample spacing + two dense spacings: the
 //!   compiler samples every half cell, so it cannot see finer than that), and
@@ -29,7 +30,10 @@ use mtrc::read::{ReadOptions, read_map};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-const PER_MTR: usize = 8;
+/// Cells checked per MTR (`MTR_CHECK_PER_MTR` overrides).
+fn per_mtr() -> usize {
+    std::env::var("MTR_CHECK_PER_MTR").ok().and_then(|v| v.parse().ok()).unwrap_or(8)
+}
 
 fn cell_free(g: &Grid, x: f64, y: f64) -> bool {
     let fx = (x - g.origin[0]) / g.cell_size;
@@ -256,7 +260,7 @@ fn check(map: &Map, c: &Compiled) -> Report {
         let pts: Vec<Point> = (0..=n)
             .map(|i| path_at(&m.path, &m.cum_length, i as f64 * du))
             .collect();
-        let step = (m.cells.len() / PER_MTR).max(1);
+        let step = (m.cells.len() / per_mtr()).max(1);
         for mc in m.cells.iter().step_by(step) {
             rep.checked += 1;
             let (cx, cy) = g.coords(mc.cell as usize);
