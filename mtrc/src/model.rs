@@ -13,6 +13,9 @@ pub enum NodeKind {
     /// A dead end of the skeleton.
     End,
     /// A node placed on a closed loop with no junction, so the loop is an edge.
+    /// `mtrc::medial_axis` also uses it for every degree-2 split node: two per
+    /// junction-free loop, one half-way along a loop through a single
+    /// junction, and the cuts of edges longer than `MaParams::max_edge_length`.
     Loop,
 }
 
