@@ -61,33 +61,35 @@
 //!    edges ([`MaParams::split_loops`]; one closed edge on a single Loop node
 //!    when off), so that no cell sees its path across a seam at s = 0 = 1;
 //!    an edge that leaves a junction and returns to it is split the same way.
+//!    Each edge's cells form a 4-connected chain
+//!    ([`MedialAxis::edge_cells`]); its polyline runs through the centres of
+//!    those cells with the corner cell of each staircase step left out
+//!    ([`MedialAxis::polyline_cells`]), so every vertex is a free cell
+//!    centre, consecutive vertices are 8-neighbours and no diagonal step
+//!    crosses a diagonal pinch. Components whose skeleton is a single cell
+//!    (free pockets with no ridge and no hole) have no edge and are dropped
+//!    from the skeleton.
 //! 6. **Long edges are split** into pieces no longer than
 //!    [`MaParams::max_edge_length`] (default 16 world units) at degree-2
 //!    Loop nodes, after the spur rounds. An MTR is the set of cells that see
-//!    one connected piece of its path; on shorter paths more cells qualify. Each edge's
-//!    cells form a 4-connected chain ([`MedialAxis::edge_cells`]); its
-//!    polyline runs through the centres of those cells with the corner cell
-//!    of each staircase step left out ([`MedialAxis::polyline_cells`]), so
-//!    every vertex is a free cell centre, consecutive vertices are
-//!    8-neighbours and no diagonal step crosses a diagonal pinch. Components
-//!    whose skeleton is a single cell (free pockets with no ridge and no
-//!    hole) have no edge and are dropped from the skeleton.
+//!    one connected piece of its path; on shorter paths more cells qualify.
 //!
 //! **λ default: 1 world unit** (= one target with the default cell size).
 //! A corridor one cell wide has wall centres 2 cells apart, so λ = 1 is the
-//! largest λ that still gives it a ridge; with λ = 2 (the first default)
-//! every corridor narrower than 3 cells lost its ridge and a maze of
-//! one-cell corridors had an empty graph. The hair that a small λ lets
-//! through is removed by step 4.
+//! largest λ that still gives it a ridge; with λ = 2 every corridor narrower
+//! than 3 cells has no ridge and keeps its centreline only through the
+//! narrow-end rule of step 3 (before that rule, a maze of one-cell corridors
+//! had an empty graph at λ = 2). The hair that a small λ lets through is
+//! removed by step 4.
 //!
 //! Invariants kept: every skeleton cell is free; the skeleton is one cell
 //! thin (no simple non-end cell); each skeleton 4-component is one connected
 //! graph component and the graph's cycle rank equals the number of
 //! non-ignored obstacle holes; the output depends only on the inputs (all
-//! orders are fixed, no parallelism). Time: O(N) for steps 2, 3 and 5 (the
-//! thinning uses a bucket queue over the exact integer squared distances;
-//! sorting those keys is O(N log N) but cheap), N = cells; step 1 adds one
-//! more distance transform when some obstacle is ignored.
+//! orders are fixed, no parallelism). Time: O(N) for steps 2–6, N = cells
+//! (the thinning uses a bucket queue over the exact integer squared
+//! distances, ranked through a dense table of size max(dist²) + 1); step 1
+//! adds one more distance transform when some obstacle is ignored.
 
 use crate::distance::{DistanceField, distance_transform};
 use crate::map::{Grid, Point};
@@ -97,8 +99,10 @@ use crate::model::{MaEdge, MaNode, MedialGraph, NodeKind};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MaParams {
     /// λ: a ridge cell needs two nearest obstacle points at least 2λ apart.
-    /// Passages narrower than about 2λ carry no ridge of their own (they stay
-    /// in the skeleton only where topology needs them). [Unit: world units, ≥ 0]
+    /// Passages narrower than about 2λ carry no ridge of their own; they stay
+    /// in the skeleton where topology needs them and, as dead ends, through
+    /// the narrow-end rule (module docs, step 3). Default 1.
+    /// [Unit: world units, ≥ 0]
     pub lambda: f64,
     /// Obstacles whose bounding box fits in a `min_obstacle` × `min_obstacle`
     /// square (and that do not touch the grid border) get no loop.
