@@ -404,6 +404,18 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
     /// One frame: what the camera sees now → where it goes and looks.
     pub fn step(&mut self, seen: &[TargetObs], group_size: u32) -> StepOutput {
         let mut status = Status::OK;
+        if H == 0 {
+            // No room for even one planned step: hold still, say so.
+            status.insert(Status::CAPACITY_EXCEEDED);
+            return StepOutput {
+                pose: self.pose,
+                status,
+                targets: 0,
+                ghosts: 0,
+                score: 0,
+                plan_len: 0,
+            };
+        }
         self.gather_targets(seen, group_size, &mut status);
         self.predict();
         if self.n == 0 {

@@ -87,6 +87,39 @@ fn garbage_never_panics() {
     }
 }
 
+/// Degenerate capacities answer too (no targets room, no horizon room).
+#[test]
+fn tiny_capacities() {
+    let bytes = compile_bytes(&ascii_map("robust", MAP));
+    let map = MtrMap::from_bytes(&bytes).unwrap();
+    let obs = [TargetObs {
+        pos: [3.5, 1.5],
+        vel: [1.0, 0.0],
+    }; 3];
+    let start = CameraPose {
+        pos: [1.5, 1.5],
+        heading: 0.0,
+    };
+    let mut a: Planner<0, 0> = Planner::new(map, config(), start);
+    let mut b: Planner<0, 4> = Planner::new(map, config(), start);
+    let mut c: Planner<1, 1> = Planner::new(map, config(), start);
+    let mut d: Planner<4, 0> = Planner::new(map, config(), start);
+    for _ in 0..50 {
+        assert!(
+            a.step(&obs, 5)
+                .status
+                .contains(mtr_runtime::Status::CAPACITY_EXCEEDED)
+        );
+        assert!(
+            b.step(&obs, 5)
+                .status
+                .contains(mtr_runtime::Status::CAPACITY_EXCEEDED)
+        );
+        assert!(c.step(&obs, 5).pose.pos[0].is_finite());
+        assert!(d.step(&obs, 5).pose.pos[0].is_finite());
+    }
+}
+
 /// The golden scenario: a group of 12 walking a loop round the pillars.
 fn golden_run(map: MtrMap) -> Vec<CameraPose> {
     let cfg = config();
