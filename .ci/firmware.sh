@@ -3,7 +3,8 @@
 # QEMU (mps2-an386, Cortex-M4F). The firmware loads firmware/data/map.mtr
 # with mtr-runtime and compares lookups with firmware/src/expected.rs
 # (host values; regenerate both with
-#   UPDATE_GOLDEN=1 cargo test -p mtr-tests --test firmware_expected).
+#   UPDATE_GOLDEN=1 cargo test -p mtr-tests --test firmware_expected;
+# UPDATE_FIRMWARE_MAP=1 instead also re-copies tests/golden/bars.mtr).
 # Exit status: the firmware's (0 = all checks passed).
 # Time: ~50 s first build, ~1 s run.
 set -euo pipefail

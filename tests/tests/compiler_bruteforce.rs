@@ -32,7 +32,10 @@ use std::path::{Path, PathBuf};
 
 /// Cells checked per MTR (`MTR_CHECK_PER_MTR` overrides).
 fn per_mtr() -> usize {
-    std::env::var("MTR_CHECK_PER_MTR").ok().and_then(|v| v.parse().ok()).unwrap_or(8)
+    std::env::var("MTR_CHECK_PER_MTR")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(8)
 }
 
 fn cell_free(g: &Grid, x: f64, y: f64) -> bool {

@@ -1,6 +1,6 @@
-//! Generates (with `UPDATE_GOLDEN=1`) or checks the firmware's embedded map
-//! `firmware/data/map.mtr` and its host-computed expected values
-//! `firmware/src/expected.rs`. The firmware (run under QEMU by
+//! Generates (with `UPDATE_GOLDEN=1`) or checks the host-computed expected
+//! values `firmware/src/expected.rs` of the firmware's embedded map
+//! `firmware/data/map.mtr` (which must load: a format change shows here). The firmware (run under QEMU by
 //! `.ci/firmware.sh`) recomputes the same lookups on a Cortex-M4F and
 //! compares bit for bit.
 use core::fmt::Write as _;
@@ -14,13 +14,19 @@ fn root() -> PathBuf {
         .to_path_buf()
 }
 
-/// The map the firmware embeds: a bundled map's golden file when present.
+/// The map the firmware embeds: `firmware/data/map.mtr`, a frozen copy of
+/// a bundled map's golden file (so compiler changes do not ripple into the
+/// firmware). `UPDATE_FIRMWARE_MAP=1` replaces it with the current
+/// `tests/golden/bars.mtr` (then also regenerate the planner digest:
+/// `UPDATE_GOLDEN=1 cargo test -p mtr-tests --test planner_firmware`).
 fn source_bytes() -> Vec<u8> {
-    let golden = root().join("tests/golden/bars.mtr");
-    match std::fs::read(&golden) {
-        Ok(b) => b,
-        Err(_) => mtrc::mtrfile::to_bytes(&mtrc::mtrfile::sample_compiled()),
+    let frozen = root().join("firmware/data/map.mtr");
+    if std::env::var_os("UPDATE_FIRMWARE_MAP").is_some() {
+        let golden = std::fs::read(root().join("tests/golden/bars.mtr")).unwrap();
+        std::fs::write(&frozen, &golden).unwrap();
     }
+    std::fs::read(&frozen)
+        .unwrap_or_else(|_| mtrc::mtrfile::to_bytes(&mtrc::mtrfile::sample_compiled()))
 }
 
 fn fnv(h: u32, word: u32) -> u32 {

@@ -275,29 +275,39 @@ fn roundtrip_every_external_map() {
 }
 
 /// Small valid files that seed the fuzzer (`.ci/fuzz.sh`): the hand-built
-/// sample and two small external maps from `maps/external/`. Refreshed with
-/// `UPDATE_GOLDEN=1` like the golden files.
+/// sample and two small external maps from `maps/external/`. They must
+/// load (a format change shows here); `UPDATE_GOLDEN=1` recompiles them.
+/// Unlike the golden files they need not match the current compiler.
 #[test]
-fn fuzz_seeds_are_current() {
-    let update = std::env::var_os("UPDATE_GOLDEN").is_some();
+fn fuzz_seeds_load() {
     let dir = root().join("fuzz/seeds/from_bytes");
-    let sample = mtrc::mtrfile::to_bytes(&mtrc::mtrfile::sample_compiled());
-    compare_or_update(&dir.join("sample.mtr"), &sample, update, "fuzz seed");
-    for name in ["maze-32-32-2.map", "random-32-32-20.map"] {
-        let p = root().join("maps/external").join(name);
-        if !p.is_file() {
-            continue;
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        let sample = mtrc::mtrfile::to_bytes(&mtrc::mtrfile::sample_compiled());
+        compare_or_update(&dir.join("sample.mtr"), &sample, true, "fuzz seed");
+        for name in ["maze-32-32-2.map", "random-32-32-20.map"] {
+            let p = root().join("maps/external").join(name);
+            if !p.is_file() {
+                continue;
+            }
+            let map = read_map(&p, &ReadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+            let c = mtrc::compile::compile(&map, &CompileParams::default())
+                .unwrap_or_else(|e| panic!("{e}"));
+            let bytes = mtrc::mtrfile::to_bytes(&c);
+            check_lookups(&c, &bytes);
+            compare_or_update(
+                &dir.join(name.replace(".map", ".mtr")),
+                &bytes,
+                true,
+                "fuzz seed",
+            );
         }
-        let map = read_map(&p, &ReadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-        let c = mtrc::compile::compile(&map, &CompileParams::default())
-            .unwrap_or_else(|e| panic!("{e}"));
-        let bytes = mtrc::mtrfile::to_bytes(&c);
-        check_lookups(&c, &bytes);
-        compare_or_update(
-            &dir.join(name.replace(".map", ".mtr")),
-            &bytes,
-            update,
-            "fuzz seed",
-        );
     }
+    let mut n = 0;
+    for f in std::fs::read_dir(&dir).unwrap() {
+        let p = f.unwrap().path();
+        let b = std::fs::read(&p).unwrap();
+        MtrMap::from_bytes(&b).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        n += 1;
+    }
+    assert!(n >= 1, "no fuzz seeds");
 }

@@ -6,10 +6,10 @@
 #[path = "planner_util/mod.rs"]
 mod util;
 
-use mtr_runtime::{CameraPose, MtrMap, Planner, TargetObs};
 use core::alloc::{GlobalAlloc, Layout};
 use core::cell::Cell;
 use core::sync::atomic::{AtomicU64, Ordering};
+use mtr_runtime::{CameraPose, MtrMap, Planner, TargetObs};
 use std::alloc::System;
 use util::*;
 
