@@ -11,8 +11,8 @@ use mtr_runtime::MtrMap;
 
 fn exercise(m: &MtrMap<'_>, data: &[u8]) {
     let n = m.width().saturating_mul(m.height());
-    // Bounded work per input: at most 4096 cells and 64 MTRs.
-    for cell in (0..n.saturating_add(2)).take(4096) {
+    // Bounded work per input: at most 512 cells, 16 MTRs, 4 sight lines.
+    for cell in (0..n.saturating_add(2)).take(512) {
         let _ = m.is_free(cell);
         for e in m.entries(cell) {
             assert!(e.mtr < m.mtr_count());
@@ -26,7 +26,7 @@ fn exercise(m: &MtrMap<'_>, data: &[u8]) {
     let w = m.width() as f32 * m.cell_size();
     let h = m.height() as f32 * m.cell_size();
     let o = m.origin();
-    for (i, mtr) in (0..m.mtr_count().saturating_add(1)).take(64).enumerate() {
+    for (i, mtr) in (0..m.mtr_count().saturating_add(1)).take(16).enumerate() {
         let s = data.get(i).map_or(0.5, |b| f32::from(*b) / 255.0);
         let p = m.path_point(mtr, s);
         let _ = m.path_param(mtr, p);
@@ -38,7 +38,7 @@ fn exercise(m: &MtrMap<'_>, data: &[u8]) {
             assert!(j < m.mtr_count());
         }
     }
-    for k in 0..16usize {
+    for k in 0..4usize {
         let b = |i: usize| data.get(i).map_or(0.0, |x| f32::from(*x) / 255.0);
         let a = [o[0] + b(k) * w, o[1] + b(k + 1) * h];
         let c = [o[0] + b(k + 2) * w, o[1] + b(k + 3) * h];

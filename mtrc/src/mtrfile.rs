@@ -267,10 +267,16 @@ pub fn inspect_text(bytes: &[u8]) -> Result<String, MtrFileError> {
     };
     let _ = writeln!(s, "  bytes per free cell: {bpf:.3}");
     let _ = writeln!(s, "mtrs:");
+    let mut per_mtr = vec![0u64; m.mtr_count() as usize];
+    for c in 0..f.cell_count() {
+        for e in m.entries(c) {
+            if let Some(k) = per_mtr.get_mut(e.mtr as usize) {
+                *k += 1;
+            }
+        }
+    }
     for id in 0..m.mtr_count() {
-        let cells = (0..f.cell_count())
-            .filter(|&c| m.entries(c).any(|e| e.mtr == id))
-            .count();
+        let cells = per_mtr.get(id as usize).copied().unwrap_or(0);
         let _ = writeln!(
             s,
             "  {id}: edge {}, length {}, {} vertices, {} cells, overlaps [{}]",
@@ -304,15 +310,23 @@ pub fn inspect_json(bytes: &[u8]) -> Result<Value, MtrFileError> {
         .chunks(w.max(1))
         .map(|row| row.iter().map(|&b| if b { '@' } else { '.' }).collect())
         .collect();
+    let mut adj: Vec<Vec<u32>> = vec![Vec::new(); c.mtrs.len()];
+    for &(a, b) in &c.overlaps {
+        if let Some(l) = adj.get_mut(a as usize) {
+            l.push(b);
+        }
+        if let Some(l) = adj.get_mut(b as usize) {
+            l.push(a);
+        }
+    }
+    for l in &mut adj {
+        l.sort_unstable();
+    }
     let mtrs: Vec<Value> = c
         .mtrs
         .iter()
         .map(|m| {
-            let overl: Vec<u32> = c
-                .overlaps
-                .iter()
-                .filter_map(|&(a, b)| if a == m.id { Some(b) } else if b == m.id { Some(a) } else { None })
-                .collect();
+            let overl = adj.get(m.id as usize).cloned().unwrap_or_default();
             json!({
                 "id": m.id,
                 "edge": m.edge,
