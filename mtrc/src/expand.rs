@@ -30,13 +30,17 @@
 //! layer k−1 only (they are nearer π along the BFS); its search range is the
 //! hull of their runs. Inside it, the run's ends are found by scanning inward
 //! from the range ends (cost: how much the interval shrank, amortized along a
-//! BFS path), the inside of the run is checked at every
-//! [`INNER_STRIDE`]-th sample, and when a run touches a range end it is
-//! extended outward while visible (the discrete cells can see slightly more
-//! than their parent). Seeds search outward from their nearest sample.
-//! Samples outside `[range ∪ extension]` are never examined: a second piece of
-//! π visible only from outside the parent's range is not detected (the
-//! brute-force checker in the tests measures how often this matters).
+//! BFS path), and when a run touches a range end it is extended outward while
+//! visible (the discrete cells can see slightly more than their parent). Seeds
+//! search outward from their nearest sample.
+//!
+//! **The one-interval test.** Observation 5.2 only says where to look: a cell
+//! behind a pillar can see a second piece of π outside its parent's interval
+//! (test `pillar_splits`). So a cell is accepted iff every sample inside its
+//! run is visible ([`INNER_STRIDE`] = 1), every sample outside it is not
+//! ([`OUTER_STRIDE`] = 1), and the run has at least two samples (a one-sample
+//! run is a grazing contact). That is O(K) per cell; the compile keeps K small
+//! by cutting supporting paths to at most `compile::MAX_PATH_CELLS`.
 //!
 //! **Determinism.** Each layer's candidates are evaluated against the
 //! previous layers only and committed together, so the result does not depend

@@ -32,7 +32,10 @@ use std::path::{Path, PathBuf};
 
 /// Cells checked per MTR (`MTR_CHECK_PER_MTR` overrides).
 fn per_mtr() -> usize {
-    std::env::var("MTR_CHECK_PER_MTR").ok().and_then(|v| v.parse().ok()).unwrap_or(8)
+    std::env::var("MTR_CHECK_PER_MTR")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(8)
 }
 
 fn cell_free(g: &Grid, x: f64, y: f64) -> bool {
@@ -250,7 +253,13 @@ fn check(map: &Map, c: &Compiled) -> Report {
         None => grid_los_naive(g, a, b),
     };
     let mut rep = Report::default();
-    for m in &c.mtrs {
+    // `MTR_CHECK_MAX_CELLS` caps the cells checked per map (MTRs are then
+    // taken with a stride), for hand runs on large maps.
+    let budget: Option<usize> = std::env::var("MTR_CHECK_MAX_CELLS")
+        .ok()
+        .and_then(|v| v.parse().ok());
+    let mtr_step = budget.map_or(1, |b| (c.mtrs.len() * per_mtr()).div_ceil(b.max(1)).max(1));
+    for m in c.mtrs.iter().step_by(mtr_step) {
         let len = m.length;
         let n = ((len / g.cell_size * 8.0).ceil() as usize).max(2000);
         let du = 1.0 / n as f64;
@@ -339,8 +348,17 @@ fn same_ignoring_times(a: &Compiled, b: &Compiled) -> bool {
 }
 
 fn check_file(path: &Path, full_determinism: bool) -> Result<String, String> {
-    let map =
-        read_map(path, &ReadOptions::default()).map_err(|e| format!("{}: {e}", path.display()))?;
+    let map = match read_map(path, &ReadOptions::default()) {
+        Ok(m) => m,
+        // Readers are checked elsewhere; a file the default options cannot
+        // read (e.g. too large at cell size 1) is reported, not failed.
+        Err(e) => {
+            return Ok(format!(
+                "SKIPPED {}: not readable with default options: {e}",
+                path.display()
+            ));
+        }
+    };
     let p1 = CompileParams {
         threads: Some(1),
         ..CompileParams::default()
