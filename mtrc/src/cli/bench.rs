@@ -30,7 +30,7 @@ pub struct Args {
     #[arg(long)]
     pub scale: bool,
     /// Medial-axis λ. [world units]
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = CompileParams::default().lambda, allow_hyphen_values = true)]
     pub lambda: f64,
     /// Cell size for polygon maps. [world units]
     #[arg(long)]

@@ -27,7 +27,7 @@ pub struct Args {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Medial-axis pruning parameter λ. [world units]
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = CompileParams::default().lambda, allow_hyphen_values = true)]
     pub lambda: f64,
     /// Worker threads (default: all cores). Never changes the output.
     #[arg(long)]
