@@ -5,4 +5,4 @@
 # Shares the main target dir to reuse compiled dependencies (~1-3 min).
 set -euo pipefail
 cd "$(dirname "$0")/../examples/embed-build"
-CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-../../target}" cargo run --locked
+CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-../../target}" cargo run

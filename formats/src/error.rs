@@ -37,7 +37,8 @@ pub enum Check {
     Float,
     /// Cumulative path lengths disagree with the vertices or the MTR length.
     PathLength,
-    /// A blocked cell has entries, or padding bits/bytes are non-zero.
+    /// Redundant data disagrees (free ranks vs occupancy, overlap symmetry),
+    /// or padding bits/bytes are non-zero.
     Consistency,
     /// The name is not UTF-8.
     Utf8,
