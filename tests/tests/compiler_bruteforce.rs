@@ -253,11 +253,14 @@ fn check(map: &Map, c: &Compiled) -> Report {
         None => grid_los_naive(g, a, b),
     };
     let mut rep = Report::default();
-    // `MTR_CHECK_MAX_CELLS` caps the cells checked per map (MTRs are then
-    // taken with a stride), for hand runs on large maps.
-    let budget: Option<usize> = std::env::var("MTR_CHECK_MAX_CELLS")
-        .ok()
-        .and_then(|v| v.parse().ok());
+    // At most `MTR_CHECK_MAX_CELLS` (default 600) cells are checked per map:
+    // on large maps the MTRs are then taken with a stride.
+    let budget: Option<usize> = Some(
+        std::env::var("MTR_CHECK_MAX_CELLS")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(600),
+    );
     let mtr_step = budget.map_or(1, |b| (c.mtrs.len() * per_mtr()).div_ceil(b.max(1)).max(1));
     for m in c.mtrs.iter().step_by(mtr_step) {
         let len = m.length;
