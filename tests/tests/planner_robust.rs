@@ -1,7 +1,8 @@
 //! Robustness and determinism of the planner: garbage input never panics
 //! and keeps the pose finite and in free space; the same inputs give
 //! bit-identical outputs; a golden run of 400 frames reproduces stored
-//! camera poses (`UPDATE_GOLDEN=1` rewrites `tests/golden/planner_poses.txt`).
+//! camera poses on a frozen map (`UPDATE_GOLDEN=1` rewrites
+//! `tests/golden/planner_robust.mtr` and `tests/golden/planner_poses.txt`).
 
 #[path = "planner_util/mod.rs"]
 mod util;
@@ -86,6 +87,39 @@ fn garbage_never_panics() {
     }
 }
 
+/// Degenerate capacities answer too (no targets room, no horizon room).
+#[test]
+fn tiny_capacities() {
+    let bytes = compile_bytes(&ascii_map("robust", MAP));
+    let map = MtrMap::from_bytes(&bytes).unwrap();
+    let obs = [TargetObs {
+        pos: [3.5, 1.5],
+        vel: [1.0, 0.0],
+    }; 3];
+    let start = CameraPose {
+        pos: [1.5, 1.5],
+        heading: 0.0,
+    };
+    let mut a: Planner<0, 0> = Planner::new(map, config(), start);
+    let mut b: Planner<0, 4> = Planner::new(map, config(), start);
+    let mut c: Planner<1, 1> = Planner::new(map, config(), start);
+    let mut d: Planner<4, 0> = Planner::new(map, config(), start);
+    for _ in 0..50 {
+        assert!(
+            a.step(&obs, 5)
+                .status
+                .contains(mtr_runtime::Status::CAPACITY_EXCEEDED)
+        );
+        assert!(
+            b.step(&obs, 5)
+                .status
+                .contains(mtr_runtime::Status::CAPACITY_EXCEEDED)
+        );
+        assert!(c.step(&obs, 5).pose.pos[0].is_finite());
+        assert!(d.step(&obs, 5).pose.pos[0].is_finite());
+    }
+}
+
 /// The golden scenario: a group of 12 walking a loop round the pillars.
 fn golden_run(map: MtrMap) -> Vec<CameraPose> {
     let cfg = config();
@@ -144,7 +178,17 @@ fn bits(p: &[CameraPose]) -> String {
 
 #[test]
 fn deterministic_and_golden() {
-    let bytes = compile_bytes(&ascii_map("robust", MAP));
+    // The map is frozen in `tests/golden/planner_robust.mtr` so that compiler
+    // changes do not move the planner's golden poses (rewritten, from a
+    // fresh compile, only with UPDATE_GOLDEN=1).
+    let mtr_path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("golden/planner_robust.mtr");
+    let bytes = if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        let b = compile_bytes(&ascii_map("robust", MAP));
+        std::fs::write(&mtr_path, &b).unwrap();
+        b
+    } else {
+        std::fs::read(&mtr_path).expect("frozen map (UPDATE_GOLDEN=1 to create)")
+    };
     let map = MtrMap::from_bytes(&bytes).unwrap();
     let a = bits(&golden_run(map));
     let b = bits(&golden_run(map));
