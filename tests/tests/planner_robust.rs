@@ -11,24 +11,18 @@ use mtr_runtime::{CameraPose, MtrMap, Planner, PlannerConfig, TargetObs, View};
 use std::path::PathBuf;
 use util::*;
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-    fn f(&mut self) -> f32 {
-        match self.next() % 16 {
-            0 => f32::NAN,
-            1 => f32::INFINITY,
-            2 => f32::NEG_INFINITY,
-            3 => 1e30,
-            4 => -1e-30,
-            5 => 0.0,
-            _ => (self.next() % 4000) as f32 / 100.0 - 5.0,
-        }
+use mtr_tests::Rng;
+
+/// The original trial mix: mostly plain values, some NaN/inf/huge/tiny/zero.
+fn f(r: &mut Rng) -> f32 {
+    match r.next_u64() % 16 {
+        0 => f32::NAN,
+        1 => f32::INFINITY,
+        2 => f32::NEG_INFINITY,
+        3 => 1e30,
+        4 => -1e-30,
+        5 => 0.0,
+        _ => (r.next_u64() % 4000) as f32 / 100.0 - 5.0,
     }
 }
 
@@ -50,32 +44,32 @@ fn garbage_never_panics() {
     let mut rng = Rng(0x1234_5678_9abc_def1);
     for trial in 0..40 {
         let cfg = PlannerConfig {
-            horizon: (rng.next() % 40) as u32,
-            dt: rng.f(),
-            camera_speed: rng.f(),
-            target_speed: rng.f(),
+            horizon: (rng.next_u64() % 40) as u32,
+            dt: f(&mut rng),
+            camera_speed: f(&mut rng),
+            target_speed: f(&mut rng),
             view: View {
-                angle: rng.f(),
-                r_near: rng.f(),
-                r_far: rng.f(),
+                angle: f(&mut rng),
+                r_near: f(&mut rng),
+                r_far: f(&mut rng),
             },
-            ghosts: rng.next().is_multiple_of(2),
-            unlimited_speed: rng.next().is_multiple_of(5),
+            ghosts: rng.next_u64().is_multiple_of(2),
+            unlimited_speed: rng.next_u64().is_multiple_of(5),
         };
         let start = CameraPose {
-            pos: [rng.f(), rng.f()],
-            heading: rng.f(),
+            pos: [f(&mut rng), f(&mut rng)],
+            heading: f(&mut rng),
         };
         let mut p: Planner<16, 20> = Planner::new(map, cfg, start);
         for _ in 0..150 {
-            let n = (rng.next() % 24) as usize;
+            let n = (rng.next_u64() % 24) as usize;
             let obs: Vec<TargetObs> = (0..n)
                 .map(|_| TargetObs {
-                    pos: [rng.f(), rng.f()],
-                    vel: [rng.f(), rng.f()],
+                    pos: [f(&mut rng), f(&mut rng)],
+                    vel: [f(&mut rng), f(&mut rng)],
                 })
                 .collect();
-            let group = (rng.next() % 40) as u32;
+            let group = (rng.next_u64() % 40) as u32;
             let out = p.step(&obs, group);
             assert!(
                 out.pose.pos[0].is_finite() && out.pose.pos[1].is_finite(),
