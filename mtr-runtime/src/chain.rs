@@ -24,6 +24,7 @@
 // `!(a <= b)` is deliberate: it also rejects NaN. Index loops walk
 // parallel fixed arrays.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+#![deny(clippy::indexing_slicing)]
 
 /// Gap below which two touching intervals count as meeting (round-off).
 pub const EPS: f64 = 1e-9;
@@ -41,15 +42,13 @@ pub enum Direction {
 /// returns `k`, the longest feasible prefix (0 if even step 1 is unreachable
 /// or the input is not finite). Uses `min(iv.len(), out.len())` steps.
 pub fn solve_chain(x0: f64, iv: &[(f64, f64)], d: f64, dir: Direction, out: &mut [f64]) -> usize {
-    let h = iv.len().min(out.len());
     if !x0.is_finite() || !d.is_finite() || d < 0.0 {
         return 0;
     }
     // Forward pass: store the leading bound of each R_i.
     let (mut lo, mut hi) = (x0, x0);
     let mut k = 0;
-    for i in 0..h {
-        let (s, t) = iv[i];
+    for (i, (&(s, t), o)) in iv.iter().zip(out.iter_mut()).enumerate() {
         if !s.is_finite() || !t.is_finite() {
             break;
         }
@@ -65,20 +64,23 @@ pub fn solve_chain(x0: f64, iv: &[(f64, f64)], d: f64, dir: Direction, out: &mut
         }
         lo = nlo;
         hi = nhi;
-        out[i] = match dir {
+        *o = match dir {
             Direction::Forward => hi,
             Direction::Backward => lo,
         };
         k = i + 1;
     }
     // Backward pass.
-    if k >= 2 {
-        for i in (0..k - 1).rev() {
-            let next = out[i + 1];
-            out[i] = match dir {
-                Direction::Forward => out[i].min(next + d),
-                Direction::Backward => out[i].max(next - d),
-            };
+    if let Some(done) = out.get_mut(..k) {
+        let mut next: Option<f64> = None;
+        for x in done.iter_mut().rev() {
+            if let Some(n) = next {
+                *x = match dir {
+                    Direction::Forward => x.min(n + d),
+                    Direction::Backward => x.max(n - d),
+                };
+            }
+            next = Some(*x);
         }
     }
     k

@@ -31,6 +31,7 @@
 // `!(a <= b)` is deliberate: it also rejects NaN. Index loops walk
 // parallel fixed arrays.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+#![deny(clippy::indexing_slicing)]
 
 use crate::camera::{CameraPose, View, sees};
 use crate::map::MtrMap;
@@ -86,7 +87,8 @@ pub fn place_ghosts(
                 if cx < 0 || cy < 0 || cx >= w || cy >= h {
                     continue;
                 }
-                let cell = (cy * w + cx) as u32;
+                // i64: no overflow whatever the grid's size.
+                let cell = (i64::from(cy) * i64::from(w) + i64::from(cx)) as u32;
                 if !map.is_free(cell) {
                     continue;
                 }
@@ -97,9 +99,12 @@ pub fn place_ghosts(
                 if sees(map, cam, view, p) || !map.line_of_sight(anchor, p) {
                     continue;
                 }
-                out[n] = p;
+                let Some(slot) = out.get_mut(n) else {
+                    return n;
+                };
+                *slot = p;
                 n += 1;
-                if n == want {
+                if n >= want {
                     return n;
                 }
             }

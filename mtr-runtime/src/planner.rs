@@ -368,12 +368,12 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
 
     /// Ghost targets placed in the last step. [Unit: world units]
     pub fn ghosts(&self) -> &[[f32; 2]] {
-        &self.pos[self.n_vis..self.n]
+        self.pos.get(self.n_vis..self.n).unwrap_or(&[])
     }
 
     /// All targets (visible first, then ghosts) of the last step.
     pub fn targets(&self) -> &[[f32; 2]] {
-        &self.pos[..self.n]
+        self.pos.get(..self.n).unwrap_or(&[])
     }
 
     /// The MTR whose path the camera is on; `None` while off path.
@@ -386,7 +386,7 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
 
     /// The current plan: camera positions for this step onward (world units).
     pub fn plan(&self) -> &[[f32; 2]] {
-        &self.plan_pts[..self.plan_len]
+        self.plan_pts.get(..self.plan_len).unwrap_or(&[])
     }
 
     fn reach(&self, mtr: u32) -> f32 {
@@ -442,6 +442,8 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
 
     // ---------------------------------------------------------------- targets
 
+    // Untrusted input lands here: indexing is checked by construction.
+    #[deny(clippy::indexing_slicing)]
     fn gather_targets(&mut self, seen: &[TargetObs], group_size: u32, status: &mut Status) {
         let vmax = self.cfg.target_speed;
         let mut n = 0;
@@ -453,13 +455,14 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
                 status.insert(Status::INVALID_INPUT);
                 continue;
             }
-            if n == N {
+            // `None` exactly when all N slots are taken.
+            let (Some(pd), Some(vd)) = (self.pos.get_mut(n), self.vel.get_mut(n)) else {
                 status.insert(Status::CAPACITY_EXCEEDED);
                 break;
-            }
+            };
             let v = clip_speed(o.vel, vmax);
-            self.pos[n] = o.pos;
-            self.vel[n] = v;
+            *pd = o.pos;
+            *vd = v;
             cx += o.pos[0];
             cy += o.pos[1];
             vx += v[0];
@@ -474,7 +477,7 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
             let mut best = 0;
             let mut bd = f32::INFINITY;
             let mut spread = 0.0f32;
-            for (i, p) in self.pos[..n].iter().enumerate() {
+            for (i, p) in self.pos.iter().take(n).enumerate() {
                 let d2 = (p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1]);
                 spread = spread.max(d2);
                 if d2 < bd {
@@ -484,7 +487,7 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
             }
             self.last_vel = [vx / k, vy / k];
             self.last_spread = libm::sqrtf(spread);
-            let a = self.pos[best];
+            let a = self.pos.get(best).copied().unwrap_or(c);
             self.last_anchor = Some(a);
             Some(a)
         } else if let Some(a) = self.last_anchor {
@@ -503,24 +506,17 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
             && let Some(a) = anchor
         {
             {
-                let room = N - n;
+                let room = N.saturating_sub(n);
                 if missing > room {
                     status.insert(Status::CAPACITY_EXCEEDED);
                 }
                 let want = missing.min(room);
                 let r = ghost_radius(&self.map, self.last_spread);
-                let (vis, rest) = self.pos.split_at_mut(n);
-                let placed = place_ghosts(
-                    &self.map,
-                    &self.pose,
-                    &self.cfg.view,
-                    a,
-                    vis,
-                    r,
-                    &mut rest[..want],
-                );
-                for k in n..n + placed {
-                    self.vel[k] = self.last_vel;
+                let (vis, rest) = self.pos.split_at_mut(n.min(N));
+                let slots = rest.get_mut(..want).unwrap_or(&mut []);
+                let placed = place_ghosts(&self.map, &self.pose, &self.cfg.view, a, vis, r, slots);
+                for v in self.vel.iter_mut().skip(n).take(placed) {
+                    *v = self.last_vel;
                 }
                 self.n = n + placed;
                 if placed > 0 {
@@ -530,17 +526,20 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
         }
     }
 
+    #[deny(clippy::indexing_slicing)]
     fn predict(&mut self) {
         let dt = self.cfg.dt;
-        for k in 0..self.n {
-            let (mut p, mut v) = (self.pos[k], self.vel[k]);
-            for i in 0..self.h {
+        let targets = self.pos.iter().zip(self.vel.iter());
+        let out = self.cells.iter_mut().zip(self.next_pos.iter_mut());
+        for ((&p0, &v0), (cells, next)) in targets.zip(out).take(self.n) {
+            let (mut p, mut v) = (p0, v0);
+            for (i, cell) in cells.iter_mut().take(self.h).enumerate() {
                 let (np, nv) = advance(&self.map, p, v, dt);
                 p = np;
                 v = nv;
-                self.cells[k][i] = self.map.cell_at(p).unwrap_or(u32::MAX);
+                *cell = self.map.cell_at(p).unwrap_or(u32::MAX);
                 if i == 0 {
-                    self.next_pos[k] = p;
+                    *next = p;
                 }
             }
         }

@@ -12,6 +12,7 @@
 // `!(a <= b)` is deliberate: it also rejects NaN. Index loops walk
 // parallel fixed arrays.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+#![deny(clippy::indexing_slicing)]
 
 use crate::map::MtrMap;
 
