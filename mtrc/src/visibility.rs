@@ -474,13 +474,25 @@ impl PolygonLos {
         let mut blocked = false;
         let mut test = |i: usize| {
             let [c, e] = self.segs[i];
-            let d1 = orient(a, b, c);
-            let d2 = orient(a, b, e);
-            let d3 = orient(c, e, a);
-            let d4 = orient(c, e, b);
-            if (d1 > 0.0 && d2 < 0.0 || d1 < 0.0 && d2 > 0.0)
-                && (d3 > 0.0 && d4 < 0.0 || d3 < 0.0 && d4 > 0.0)
-            {
+            // Orientation signs with a relative dead zone: a point within
+            // rounding of the other line counts as on it (a touch, judged
+            // below), so a segment through a vertex is never a "crossing"
+            // because of a 1e-14 rounding error.
+            let scale = (len2 * ((e[0] - c[0]).powi(2) + (e[1] - c[1]).powi(2))).sqrt() * 1e-12;
+            let sg = |d: f64| {
+                if d > scale {
+                    1
+                } else if d < -scale {
+                    -1
+                } else {
+                    0
+                }
+            };
+            let d1 = sg(orient(a, b, c));
+            let d2 = sg(orient(a, b, e));
+            let d3 = sg(orient(c, e, a));
+            let d4 = sg(orient(c, e, b));
+            if d1 * d2 < 0 && d3 * d4 < 0 {
                 blocked = true;
                 return true;
             }
@@ -691,6 +703,14 @@ mod tests {
         assert!(v.los([3.0, 7.0], [4.0, 6.0]));
         // Between the two squares touching at (6,6): allowed (touching only).
         assert!(v.los([5.0, 7.0], [7.0, 5.0]));
+        // Along a diagonal through the corner (6,6) shared by the two squares,
+        // with coordinates that round (CatwalkAlley regression): touching only.
+        let p = [5.5, 6.5];
+        for k in 0..50 {
+            let t = 0.6 + k as f64 * 0.0441;
+            let q = [p[0] + t, p[1] - t];
+            assert!(v.los(p, q) && v.los(q, p), "t {t}");
+        }
         // Leaving the boundary: blocked.
         assert!(!v.los([5.0, 9.5], [5.0, 11.0]));
     }
