@@ -3,7 +3,7 @@
 //!
 //! ```no_run
 //! use mtrc::model::CompileParams;
-//! let bytes = mtrc::pipeline::compile_file("maps/bars.poly".as_ref(), &CompileParams::default())?;
+//! let bytes = mtrc::pipeline::compile_file("maps/bars.geojson".as_ref(), &CompileParams::default())?;
 //! let map = mtr_runtime::MtrMap::from_bytes(&bytes)?;   // what the game does
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
