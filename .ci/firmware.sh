@@ -17,9 +17,9 @@ if ! command -v qemu-system-arm >/dev/null; then
 fi
 
 # The embedded map and its expected values must match the host's runtime.
-cargo test -q -p mtr-tests --test firmware_expected
+cargo test -q --release -p mtr-tests --test firmware_expected
 # ... and so must the planner's golden digest (engineer D).
-cargo test -q -p mtr-tests --test planner_firmware
+cargo test -q --release -p mtr-tests --test planner_firmware
 
 (cd firmware && cargo build --release)
 elf=firmware/target/thumbv7em-none-eabihf/release/mtr-firmware-check
