@@ -6,6 +6,7 @@ pub mod lookups;
 pub mod los;
 pub mod planner;
 mod planner_expected;
+pub mod stack;
 
 /// A mismatch: which item (index into its expected table) and what.
 #[derive(Debug)]
@@ -45,6 +46,10 @@ pub const ALL: &[Check] = &[
     Check {
         name: "planner golden scenario",
         run: planner::run,
+    },
+    Check {
+        name: "planner stack use",
+        run: stack::run,
     },
 ];
 
