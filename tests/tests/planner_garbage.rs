@@ -1,6 +1,7 @@
 //! Randomized adversarial input for the planner: thousands of frames of
-//! garbage on the four bundled maps (compiled fresh), three capacity shapes
-//! (`Planner<1,1>`, `<4,3>`, `<64,20>`).
+//! garbage on the four bundled maps (compiled fresh) and three degenerate
+//! grids (one cell, a far-off corridor, one free cell among walls), three
+//! capacity shapes (`Planner<1,1>`, `<4,3>`, `<64,20>`).
 //!
 //! Garbage: NaN / ±inf / ±huge / tiny / subnormal / negative positions and
 //! velocities (and, mixed in, plausible ones on the map so the planner also
@@ -26,6 +27,7 @@ use mtr_runtime::{
     CameraPose, MtrMap, Planner, PlannerConfig, Status, StepOutput, TargetObs, View,
 };
 use mtr_tests::Rng;
+use mtrc::map::{Grid, Map};
 use mtrc::model::CompileParams;
 use mtrc::read::{ReadOptions, read_map};
 use rayon::prelude::*;
@@ -33,9 +35,22 @@ use std::path::PathBuf;
 
 const FRAMES: usize = 120;
 
-fn bundled() -> Vec<(String, Vec<u8>)> {
+/// Degenerate grids: `(name, width, height, cell size, origin, blocked)`.
+type Tiny = (&'static str, u32, u32, f64, [f64; 2], &'static [usize]);
+const TINY: &[Tiny] = &[
+    // One free cell: no room for any path.
+    ("one-cell", 1, 1, 1.0, [0.0, 0.0], &[]),
+    // A 4 × 1 corridor far from the origin, small cells.
+    ("corridor", 4, 1, 0.25, [-1000.0, 500.0], &[]),
+    // Everything blocked but the centre of a 3 × 3 grid.
+    ("walled", 3, 3, 2.0, [0.0, 0.0], &[0, 1, 2, 3, 5, 6, 7, 8]),
+];
+
+/// The four bundled maps, then the degenerate grids of [`TINY`] that
+/// compile (a compile error there is the compiler's answer, not ours).
+fn maps() -> Vec<(String, Vec<u8>)> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../maps");
-    ["disc", "bars", "islands", "rss"]
+    let mut out: Vec<(String, Vec<u8>)> = ["disc", "bars", "islands", "rss"]
         .par_iter()
         .map(|name| {
             let m = read_map(
@@ -46,7 +61,26 @@ fn bundled() -> Vec<(String, Vec<u8>)> {
             let c = mtrc::compile::compile(&m, &CompileParams::default()).expect("compile");
             (name.to_string(), mtrc::mtrfile::to_bytes(&c))
         })
-        .collect()
+        .collect();
+    for &(name, w, h, cs, origin, blocked) in TINY {
+        let mut grid = Grid::new_free(w, h, cs, origin);
+        for &b in blocked {
+            grid.blocked[b] = true;
+        }
+        let m = Map {
+            name: name.into(),
+            grid,
+            polygons: None,
+            source_hash: 0,
+        };
+        if let Ok(c) = mtrc::compile::compile(&m, &CompileParams::default()) {
+            out.push((name.to_string(), mtrc::mtrfile::to_bytes(&c)));
+        }
+    }
+    assert!(out.len() > 4, "no degenerate map compiled");
+    let names: Vec<&str> = out.iter().map(|m| m.0.as_str()).collect();
+    eprintln!("planner_garbage maps: {names:?}");
+    out
 }
 
 struct Extent {
@@ -279,7 +313,7 @@ fn trial<const N: usize, const H: usize>(map: MtrMap, seed: u64, label: &str) ->
 }
 
 fn run_all<const N: usize, const H: usize>(seed0: u64) {
-    let maps = bundled();
+    let maps = maps();
     let trials: u64 = std::env::var("PLANNER_GARBAGE_TRIALS")
         .ok()
         .and_then(|s| s.parse().ok())
