@@ -19,7 +19,8 @@
 //! observation is non-finite or off the map; `CAPACITY_EXCEEDED` whenever
 //! more valid observations than `N` came; `NO_TARGETS` exactly when no
 //! target was used; `GHOSTS_USED` exactly when ghosts were placed. Every
-//! trial is also replayed and must give bit-identical outputs.
+//! fourth trial is also replayed and must give bit-identical outputs. A
+//! last test plans on mutated `.mtr` files that still pass validation.
 //! `PLANNER_GARBAGE_TRIALS=n` scales the run (default 160 trials × 120
 //! frames per capacity; about 58 000 frames in all).
 
@@ -356,4 +357,63 @@ fn garbage_capacity_4_3() {
 #[test]
 fn garbage_capacity_64_20() {
     run_all::<64, 20>(0x6420);
+}
+
+/// Maps that pass validation but hold odd numbers: valid `.mtr` files with a
+/// few random bytes changed (and the length and CRC-32 patched so the
+/// change reaches the section validation, as in `fuzz/from_bytes`). Every
+/// one that loads must plan without panicking, with a finite pose.
+#[test]
+fn mutated_maps_that_load() {
+    let maps = maps();
+    let tries: u64 = std::env::var("PLANNER_GARBAGE_TRIALS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .map_or(3000, |t: u64| t * 20);
+    let loaded: u64 = (0..tries)
+        .into_par_iter()
+        .map(|t| {
+            let mut r = Rng::new(0x3a3a ^ (t + 1).wrapping_mul(0x9e37_79b9_7f4a_7c15));
+            let (name, orig) = &maps[t as usize % maps.len()];
+            let mut v = orig.clone();
+            for _ in 0..1 + r.below(4) {
+                // Past the 24-byte fixed header start (magic, version, CRC, length).
+                let i = 24 + r.below(v.len() as u64 - 24) as usize;
+                v[i] = match r.below(3) {
+                    0 => v[i] ^ (1 << r.below(8)),
+                    1 => 0xff,
+                    _ => r.next_u64() as u8,
+                };
+            }
+            let len = (v.len() as u32).to_le_bytes();
+            v[20..24].copy_from_slice(&len);
+            let crc = mtr_format::crc32::crc32(&v[20..]);
+            v[16..20].copy_from_slice(&crc.to_le_bytes());
+            let Ok(map) = MtrMap::from_bytes(&v) else {
+                return 0;
+            };
+            let ext = Extent::of(&map);
+            let cs = map.cell_size();
+            let cfg = config(&mut r, if cs.is_finite() { cs } else { 1.0 });
+            let start = CameraPose {
+                pos: ext.pos(&mut r),
+                heading: 0.0,
+            };
+            let mut p: Planner<16, 20> = Planner::new(map, cfg, start);
+            for f in 0..30 {
+                let seen = obs(&mut r, &ext, cs);
+                let g = group(&mut r, seen.len());
+                let out = p.step(&seen, g);
+                let q = out.pose.pos;
+                assert!(
+                    q[0].is_finite() && q[1].is_finite() && out.pose.heading.is_finite(),
+                    "mutated {name} try {t} frame {f}: {out:?}"
+                );
+                assert!(p.plan().len() <= 20 && p.targets().len() <= 16);
+            }
+            1
+        })
+        .sum();
+    eprintln!("mutated_maps_that_load: {loaded} of {tries} mutated maps loaded");
+    assert!(loaded > 0, "no mutated map loaded: the test tests nothing");
 }
