@@ -15,6 +15,7 @@
 // `!(a <= b)` is deliberate: it also rejects NaN. Index loops walk
 // parallel fixed arrays.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+#![deny(clippy::indexing_slicing)]
 
 use crate::map::MtrMap;
 
@@ -22,6 +23,12 @@ use crate::map::MtrMap;
 pub const ROUTE_NODES: usize = 1024;
 const TABLE: usize = 2 * ROUTE_NODES;
 const NONE: u32 = u32::MAX;
+const EMPTY_NODE: Node = Node {
+    cell: NONE,
+    parent: NONE,
+    g: 0.0,
+    closed: false,
+};
 
 #[derive(Clone, Copy, Debug)]
 struct Node {
@@ -52,12 +59,7 @@ impl Router {
     /// Empty router.
     pub const fn new() -> Self {
         Router {
-            nodes: [Node {
-                cell: NONE,
-                parent: NONE,
-                g: 0.0,
-                closed: false,
-            }; ROUTE_NODES],
+            nodes: [EMPTY_NODE; ROUTE_NODES],
             n: 0,
             table: [NONE; TABLE],
             heap: [(0.0, 0, 0); ROUTE_NODES],
@@ -66,11 +68,17 @@ impl Router {
         }
     }
 
+    /// Node `k` (an empty one when out of range, which cannot happen: ids
+    /// are handed out below `ROUTE_NODES`).
+    fn node(&self, k: u32) -> Node {
+        self.nodes.get(k as usize).copied().unwrap_or(EMPTY_NODE)
+    }
+
     fn slot(&self, cell: u32) -> usize {
         let mut i = (cell.wrapping_mul(0x9E37_79B1) as usize) % TABLE;
         for _ in 0..TABLE {
-            let k = self.table[i];
-            if k == NONE || self.nodes[k as usize].cell == cell {
+            let k = self.table.get(i).copied().unwrap_or(NONE);
+            if k == NONE || self.node(k).cell == cell {
                 return i;
             }
             i = (i + 1) % TABLE;
@@ -84,11 +92,14 @@ impl Router {
         }
         self.seq = self.seq.wrapping_add(1);
         let mut i = self.heap_len;
-        self.heap[i] = (f, self.seq, node);
+        let Some(slot) = self.heap.get_mut(i) else {
+            return;
+        };
+        *slot = (f, self.seq, node);
         self.heap_len += 1;
         while i > 0 {
             let p = (i - 1) / 2;
-            if less(self.heap[i], self.heap[p]) {
+            if self.heap_less(i, p) {
                 self.heap.swap(i, p);
                 i = p;
             } else {
@@ -101,17 +112,17 @@ impl Router {
         if self.heap_len == 0 {
             return None;
         }
-        let top = self.heap[0].2;
+        let top = self.heap.first()?.2;
         self.heap_len -= 1;
-        self.heap[0] = self.heap[self.heap_len];
+        self.heap.swap(0, self.heap_len.min(ROUTE_NODES - 1));
         let mut i = 0;
         loop {
             let (l, r) = (2 * i + 1, 2 * i + 2);
             let mut m = i;
-            if l < self.heap_len && less(self.heap[l], self.heap[m]) {
+            if l < self.heap_len && self.heap_less(l, m) {
                 m = l;
             }
-            if r < self.heap_len && less(self.heap[r], self.heap[m]) {
+            if r < self.heap_len && self.heap_less(r, m) {
                 m = r;
             }
             if m == i {
@@ -121,6 +132,14 @@ impl Router {
             i = m;
         }
         Some(top)
+    }
+
+    /// Heap entry `a` orders before entry `b` (false when out of range).
+    fn heap_less(&self, a: usize, b: usize) -> bool {
+        match (self.heap.get(a), self.heap.get(b)) {
+            (Some(&x), Some(&y)) => less(x, y),
+            _ => false,
+        }
     }
 
     /// The next waypoint from `start` toward `goal`; `None` when `start` is
@@ -147,7 +166,8 @@ impl Router {
         self.n = 0;
         self.heap_len = 0;
         self.seq = 0;
-        self.nodes[0] = Node {
+        let root = self.nodes.first_mut()?;
+        *root = Node {
             cell: sc,
             parent: NONE,
             g: 0.0,
@@ -155,17 +175,22 @@ impl Router {
         };
         self.n = 1;
         let s0 = self.slot(sc);
-        self.table[s0] = 0;
+        if let Some(t) = self.table.get_mut(s0) {
+            *t = 0;
+        }
         self.push(hdist(map.cell_center(sc)), 0);
         let cs = map.cell_size();
         let mut best = 0u32;
         let mut best_h = f32::INFINITY;
         while let Some(k) = self.pop() {
-            let node = self.nodes[k as usize];
+            let Some(nk) = self.nodes.get_mut(k as usize) else {
+                continue;
+            };
+            let node = *nk;
             if node.closed {
                 continue;
             }
-            self.nodes[k as usize].closed = true;
+            nk.closed = true;
             let hp = hdist(map.cell_center(node.cell));
             if hp < best_h {
                 best_h = hp;
@@ -208,9 +233,11 @@ impl Router {
                 };
                 let g = node.g + step;
                 let sl = self.slot(nc);
-                let existing = self.table[sl];
+                let existing = self.table.get(sl).copied().unwrap_or(NONE);
                 if existing != NONE {
-                    let e = &mut self.nodes[existing as usize];
+                    let Some(e) = self.nodes.get_mut(existing as usize) else {
+                        continue;
+                    };
                     if e.closed || e.g <= g {
                         continue;
                     }
@@ -219,18 +246,20 @@ impl Router {
                     self.push(g + hdist(map.cell_center(nc)), existing);
                     continue;
                 }
-                if self.n >= ROUTE_NODES {
+                let (Some(slot), Some(t)) = (self.nodes.get_mut(self.n), self.table.get_mut(sl))
+                else {
+                    // Out of nodes: the search stays bounded.
                     continue;
-                }
+                };
                 let id = self.n as u32;
-                self.nodes[self.n] = Node {
+                *slot = Node {
                     cell: nc,
                     parent: k,
                     g,
                     closed: false,
                 };
+                *t = id;
                 self.n += 1;
-                self.table[sl] = id;
                 self.push(g + hdist(map.cell_center(nc)), id);
             }
         }
@@ -242,7 +271,7 @@ impl Router {
         let mut checks = 0;
         let mut first_step = best;
         while k != NONE && k != 0 {
-            let p = map.cell_center(self.nodes[k as usize].cell);
+            let p = map.cell_center(self.node(k).cell);
             if checks < 64 {
                 checks += 1;
                 if map.line_of_sight(start, p) {
@@ -250,9 +279,9 @@ impl Router {
                 }
             }
             first_step = k;
-            k = self.nodes[k as usize].parent;
+            k = self.node(k).parent;
         }
-        Some(map.cell_center(self.nodes[first_step as usize].cell))
+        Some(map.cell_center(self.node(first_step).cell))
     }
 }
 
