@@ -350,6 +350,9 @@ fn same_ignoring_times(a: &Compiled, b: &Compiled) -> bool {
     *a == b
 }
 
+/// Coverage every checked map must reach (fraction of free cells).
+const MIN_COVERAGE: f64 = 0.98;
+
 fn check_file(path: &Path, full_determinism: bool) -> Result<String, String> {
     let map = match read_map(path, &ReadOptions::default()) {
         Ok(m) => m,
@@ -372,8 +375,18 @@ fn check_file(path: &Path, full_determinism: bool) -> Result<String, String> {
     };
     let c = match compile(&map, &p2) {
         Ok(c) => c,
-        Err(e) => return Ok(format!("{}: not compiled: {e}", path.display())),
+        // Every map the readers accept must compile.
+        Err(e) => return Err(format!("{}: not compiled: {e}", path.display())),
     };
+    // Issue 3's bar: at least 98% of the free cells are in some MTR.
+    if c.stats.coverage() < MIN_COVERAGE {
+        return Err(format!(
+            "{}: coverage {:.2}% is below {:.0}%",
+            path.display(),
+            100.0 * c.stats.coverage(),
+            100.0 * MIN_COVERAGE
+        ));
+    }
     let rep = check(&map, &c);
     no_subsets(&c).map_err(|e| format!("{}: {e}", path.display()))?;
     if full_determinism {
