@@ -1,23 +1,14 @@
 //! `mtrc compile MAP -o OUT.mtr`: read a map, compile it (progress bar on
 //! stderr), write the `.mtr` file atomically, print the statistics (stdout)
 //! and a one-line summary (stderr).
-use super::{Ui, bad_input, progress, write_output};
+use super::{MapArgs, Ui, bad_input, progress, write_output};
 use anyhow::Context;
 use mtrc::compile::{Diagnostics, compile_detailed};
 use mtrc::model::{CompileParams, Compiled};
-use mtrc::read::{ReadOptions, read_map};
+use mtrc::read::read_map;
 use std::path::PathBuf;
 use std::sync::Mutex;
 use std::time::Instant;
-
-/// Which pixels of a bitmap are obstacles.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Obstacle {
-    /// Pixels darker than the threshold.
-    Dark,
-    /// Pixels at or above the threshold.
-    Light,
-}
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -32,26 +23,15 @@ pub struct Args {
     /// Worker threads (default: all cores). Never changes the output.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Side of one grid cell (rasterization step for polygon maps). [world units]
-    #[arg(long)]
-    pub cell_size: Option<f64>,
-    /// Bitmaps: grey level separating obstacle from free (0–255).
-    #[arg(long, default_value_t = 128)]
-    pub threshold: u8,
-    /// Bitmaps: which side of the threshold is obstacle.
-    #[arg(long, value_enum, default_value_t = Obstacle::Dark)]
-    pub obstacle: Obstacle,
+    /// Reader options (cell size, bitmap threshold, format), shared with `render`.
+    #[command(flatten)]
+    pub read: MapArgs,
 }
 
 pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
     let start = Instant::now();
-    let opts = ReadOptions {
-        cell_size: args.cell_size,
-        threshold: args.threshold,
-        obstacle_dark: args.obstacle == Obstacle::Dark,
-        format: None,
-    };
-    if let Some(cs) = args.cell_size
+    let opts = args.read.read_options();
+    if let Some(cs) = opts.cell_size
         && !(cs.is_finite() && cs > 0.0)
     {
         return Err(bad_input(anyhow::anyhow!(
