@@ -1098,20 +1098,24 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
 
     // ------------------------------------------------------------ heading
 
+    #[deny(clippy::indexing_slicing)]
     fn choose_heading(&mut self) -> f32 {
         let prev = self.pose.heading;
         let view = self.cfg.view;
         let p = self.pose.pos;
         let mut m = 0;
         let (mut sx, mut sy) = (0.0f32, 0.0f32);
-        for k in 0..self.n {
-            let q = self.next_pos[k];
+        for q in self.next_pos.iter().take(self.n) {
             let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
             sx += dx;
             sy += dy;
             let r2 = dx * dx + dy * dy;
-            if r2 >= view.r_near * view.r_near && r2 <= view.r_far * view.r_far && r2 > 0.0 {
-                self.angles[m] = libm::atan2f(dy, dx);
+            if r2 >= view.r_near * view.r_near
+                && r2 <= view.r_far * view.r_far
+                && r2 > 0.0
+                && let Some(slot) = self.angles.get_mut(m)
+            {
+                *slot = libm::atan2f(dy, dx);
                 m += 1;
             }
         }
@@ -1124,29 +1128,32 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
         if view.angle >= TAU {
             return libm::atan2f(sy, sx);
         }
-        let a = &mut self.angles[..m];
+        let a = self.angles.get_mut(..m).unwrap_or(&mut []);
         a.sort_unstable_by(f32::total_cmp);
+        let a: &[f32] = a;
+        let m = a.len();
+        let ai = |j: usize| a.get(j).copied().unwrap_or(0.0);
         // Window [a_i, a_i + α] over the circle (indices wrap, +2π).
-        let at = |j: usize| if j < m { a[j] } else { a[j - m] + TAU };
+        let at = |j: usize| if j < m { ai(j) } else { ai(j - m) + TAU };
         let mut best = (0usize, 0usize, f32::INFINITY);
         let mut j = 0;
         for i in 0..m {
             if j < i {
                 j = i;
             }
-            while j + 1 < i + m && at(j + 1) - a[i] <= view.angle {
+            while j + 1 < i + m && at(j + 1) - ai(i) <= view.angle {
                 j += 1;
             }
             let count = j - i + 1;
-            let centre = 0.5 * (a[i] + at(j));
+            let centre = 0.5 * (ai(i) + at(j));
             let off = wrap_angle(centre - prev).abs();
             if count > best.1 || (count == best.1 && off < best.2) {
                 best = (i, count, off);
             }
         }
         let (i, count, _) = best;
-        let jj = i + count - 1;
-        wrap_angle(0.5 * (a[i] + at(jj)))
+        let jj = (i + count).saturating_sub(1);
+        wrap_angle(0.5 * (ai(i) + at(jj)))
     }
 }
 
