@@ -197,6 +197,13 @@ pub fn svg(title: &str, rows: &[Row], sweep: Sweep) -> String {
     }
 }
 
+/// Font size (px) that fits `title` into `room` px: 15 px, or smaller for
+/// long titles (sans-serif glyphs average ≈ 0.56 em).
+fn title_font_size(title: &str, room: f64) -> f64 {
+    let n = title.chars().count().max(1) as f64;
+    (room / (0.56 * n)).clamp(8.0, 15.0)
+}
+
 fn bars(title: &str, rows: &[Row]) -> String {
     let envs = uniq(rows.iter().map(|r| r.env.clone()));
     let cams = uniq(rows.iter().map(|r| r.camera.clone()));
@@ -212,7 +219,8 @@ fn bars(title: &str, rows: &[Row]) -> String {
     );
     let _ = writeln!(
         s,
-        r#"<rect width="100%" height="100%" fill="white"/><text x="{ml}" y="24" font-size="15">{}</text>"#,
+        r#"<rect width="100%" height="100%" fill="white"/><text x="{ml}" y="24" font-size="{:.1}">{}</text>"#,
+        title_font_size(title, w - ml - 8.0),
         esc(title)
     );
     axis_y(&mut s, ml, mt, ph, gw * envs.len() as f64);
@@ -328,7 +336,8 @@ fn lines(title: &str, rows: &[Row], sweep: Sweep) -> String {
     );
     let _ = writeln!(
         s,
-        r#"<rect width="100%" height="100%" fill="white"/><text x="{ml}" y="24" font-size="15">{}</text>"#,
+        r#"<rect width="100%" height="100%" fill="white"/><text x="{ml}" y="24" font-size="{:.1}">{}</text>"#,
+        title_font_size(title, w - ml - 8.0),
         esc(title)
     );
     for (ei, env) in envs.iter().enumerate() {
