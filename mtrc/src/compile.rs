@@ -557,17 +557,9 @@ mod tests {
     use crate::map::Grid;
 
     fn map(rows: &[&str]) -> Map {
-        let h = rows.len() as u32;
-        let w = rows[0].len() as u32;
-        let mut g = Grid::new_free(w, h, 1.0, [0.0, 0.0]);
-        for (r, row) in rows.iter().enumerate() {
-            for (c, ch) in row.chars().enumerate() {
-                g.blocked[r * w as usize + c] = ch == '@';
-            }
-        }
         Map {
             name: "t".into(),
-            grid: g,
+            grid: Grid::from_ascii(rows),
             polygons: None,
             source_hash: 7,
         }

@@ -570,15 +570,7 @@ mod tests {
     use super::*;
 
     fn grid(rows: &[&str]) -> Grid {
-        let h = rows.len() as u32;
-        let w = rows[0].len() as u32;
-        let mut g = Grid::new_free(w, h, 1.0, [0.0, 0.0]);
-        for (r, row) in rows.iter().enumerate() {
-            for (c, ch) in row.chars().enumerate() {
-                g.blocked[r * w as usize + c] = ch == '@';
-            }
-        }
-        g
+        Grid::from_ascii(rows)
     }
 
     #[test]

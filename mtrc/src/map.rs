@@ -38,6 +38,20 @@ impl Grid {
             blocked: vec![false; width as usize * height as usize],
         }
     }
+    /// A grid from text rows, `@` blocked and anything else free, cell size 1,
+    /// origin (0, 0); row 0 is the first string. For tests and examples; rows
+    /// shorter than the first are padded with free cells.
+    pub fn from_ascii(rows: &[&str]) -> Grid {
+        let h = rows.len() as u32;
+        let w = rows.first().map_or(0, |r| r.chars().count()) as u32;
+        let mut g = Grid::new_free(w, h, 1.0, [0.0, 0.0]);
+        for (r, row) in rows.iter().enumerate() {
+            for (c, ch) in row.chars().take(w as usize).enumerate() {
+                g.blocked[r * w as usize + c] = ch == '@';
+            }
+        }
+        g
+    }
     /// Number of cells. [Unit: cells]
     pub fn len(&self) -> usize {
         self.blocked.len()
