@@ -362,36 +362,29 @@ impl Edge<'_> {
 
     /// Refined parameters `(s, t)` of the run `[f, l]`.
     fn refine(&mut self, x: Point, f: u32, l: u32) -> (f64, f64) {
-        let u = |k: u32| self.samples.u[k as usize];
-        let mut s = u(f);
-        if f > 0 {
-            let (mut lo, mut hi) = (u(f - 1), u(f)); // invisible, visible
-            for _ in 0..REFINE_STEPS {
-                let m = 0.5 * (lo + hi);
-                self.tests += 1;
-                if self.vis.los(x, self.path.at(m)) {
-                    hi = m
-                } else {
-                    lo = m
-                }
-            }
-            s = hi;
-        }
-        let mut t = u(l);
-        if l < self.samples.last() {
-            let (mut lo, mut hi) = (u(l), u(l + 1)); // visible, invisible
-            for _ in 0..REFINE_STEPS {
-                let m = 0.5 * (lo + hi);
-                self.tests += 1;
-                if self.vis.los(x, self.path.at(m)) {
-                    lo = m
-                } else {
-                    hi = m
-                }
-            }
-            t = lo;
-        }
+        let u = &self.samples.u;
+        let (uf, ul) = (u[f as usize], u[l as usize]);
+        let before = (f > 0).then(|| u[f as usize - 1]);
+        let after = (l < self.samples.last()).then(|| u[l as usize + 1]);
+        let s = before.map_or(uf, |hidden| self.bisect_edge(x, uf, hidden));
+        let t = after.map_or(ul, |hidden| self.bisect_edge(x, ul, hidden));
         (s, t.max(s))
+    }
+
+    /// Bisects between a parameter `seen` that `x` sees and a neighbouring
+    /// one `hidden` that it does not, [`REFINE_STEPS`] times; returns the
+    /// seen parameter nearest the edge of visibility.
+    fn bisect_edge(&mut self, x: Point, mut seen: f64, mut hidden: f64) -> f64 {
+        for _ in 0..REFINE_STEPS {
+            let m = 0.5 * (seen + hidden);
+            self.tests += 1;
+            if self.vis.los(x, self.path.at(m)) {
+                seen = m
+            } else {
+                hidden = m
+            }
+        }
+        seen
     }
 }
 
