@@ -2,7 +2,26 @@
 //!
 //! This library holds only helpers shared by them: [`Rng`], a small
 //! deterministic xorshift64 generator (same numbers on every machine, no
-//! dependency), with samplers for adversarial floats.
+//! dependency), with samplers for adversarial floats, and
+//! [`external_maps_dir`], where the shared set of third-party maps lives.
+
+use std::path::PathBuf;
+
+/// The shared external map set (`$MTR_EXTERNAL_MAPS`, else
+/// `../shared/maps/external` beside the repository, else
+/// `/work/shared/maps/external`), if it exists on this machine. Tests that
+/// use it skip, saying so, where it is absent; the project's own copies in
+/// `maps/external/` are always tested.
+pub fn external_maps_dir() -> Option<PathBuf> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let candidates = [
+        std::env::var_os("MTR_EXTERNAL_MAPS").map(PathBuf::from),
+        Some(root.join("../shared/maps/external")),
+        Some(root.join("../../shared/maps/external")),
+        Some(PathBuf::from("/work/shared/maps/external")),
+    ];
+    candidates.into_iter().flatten().find(|p| p.is_dir())
+}
 
 /// xorshift64 (Marsaglia); a zero seed is replaced by a fixed non-zero one.
 #[derive(Clone, Debug)]

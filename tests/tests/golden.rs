@@ -211,13 +211,10 @@ fn golden_bundled_maps() {
 /// compiler's result. Skipped where the shared map set is absent.
 #[test]
 fn roundtrip_every_external_map() {
-    let dir = std::env::var_os("MTR_EXTERNAL_MAPS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("/work/shared/maps/external"));
-    if !dir.is_dir() {
+    let Some(dir) = mtr_tests::external_maps_dir() else {
         eprintln!("no shared external maps here; skipping");
         return;
-    }
+    };
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap()
         .flat_map(|d| std::fs::read_dir(d.unwrap().path()).into_iter().flatten())

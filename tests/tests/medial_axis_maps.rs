@@ -19,15 +19,7 @@ use std::path::{Path, PathBuf};
 
 fn map_files() -> Vec<PathBuf> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let ext_dir = [
-        std::env::var_os("MTR_EXTERNAL_MAPS").map(PathBuf::from),
-        Some(root.join("../shared/maps/external")),
-        Some(root.join("../../shared/maps/external")),
-        Some(PathBuf::from("/work/shared/maps/external")),
-    ]
-    .into_iter()
-    .flatten()
-    .find(|p| p.is_dir());
+    let ext_dir = mtr_tests::external_maps_dir();
     let mut files = Vec::new();
     let mut walk = |dir: &Path, depth: u32| {
         fn rec(dir: &Path, depth: u32, out: &mut Vec<PathBuf>) {

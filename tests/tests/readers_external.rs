@@ -6,17 +6,6 @@
 use mtrc::read::{ReadOptions, read_map};
 use std::path::PathBuf;
 
-fn external_dir() -> Option<PathBuf> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let candidates = [
-        std::env::var_os("MTR_EXTERNAL_MAPS").map(PathBuf::from),
-        Some(root.join("../shared/maps/external")),
-        Some(root.join("../../shared/maps/external")),
-        Some(PathBuf::from("/work/shared/maps/external")),
-    ];
-    candidates.into_iter().flatten().find(|p| p.is_dir())
-}
-
 /// Draws the map layer small: the cell image shows both free and blocked
 /// cells in the legend's colours, and the PNG encodes.
 fn render_smoke(m: &mtrc::map::Map) {
@@ -55,7 +44,7 @@ fn render_smoke(m: &mtrc::map::Map) {
 
 #[test]
 fn every_external_map_reads() {
-    let Some(dir) = external_dir() else {
+    let Some(dir) = mtr_tests::external_maps_dir() else {
         eprintln!("no shared external maps here; skipping");
         return;
     };
@@ -99,7 +88,7 @@ fn every_external_map_reads() {
 /// mesh reader on real data.
 #[test]
 fn polygonised_arena_rasterizes_to_the_original_grid() {
-    let Some(dir) = external_dir() else {
+    let Some(dir) = mtr_tests::external_maps_dir() else {
         eprintln!("no shared external maps here; skipping");
         return;
     };
