@@ -23,6 +23,21 @@ pub fn external_maps_dir() -> Option<PathBuf> {
     candidates.into_iter().flatten().find(|p| p.is_dir())
 }
 
+/// Every file one folder below `dir` (the external set keeps each source
+/// repository's files in a folder of its own), sorted by path.
+pub fn external_map_files(dir: &std::path::Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .flat_map(|d| std::fs::read_dir(d.path()).into_iter().flatten().flatten())
+        .map(|e| e.path())
+        .filter(|p| p.is_file())
+        .collect();
+    files.sort();
+    files
+}
+
 /// xorshift64 (Marsaglia); a zero seed is replaced by a fixed non-zero one.
 #[derive(Clone, Debug)]
 pub struct Rng(pub u64);

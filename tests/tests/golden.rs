@@ -215,13 +215,8 @@ fn roundtrip_every_external_map() {
         eprintln!("no shared external maps here; skipping");
         return;
     };
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .flat_map(|d| std::fs::read_dir(d.unwrap().path()).into_iter().flatten())
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.is_file() && p.extension().is_some_and(|e| e != "md" && e != "mesh"))
-        .collect();
-    files.sort();
+    let mut files = mtr_tests::external_map_files(&dir);
+    files.retain(|p| p.extension().is_some_and(|e| e != "md" && e != "mesh"));
     let mut done = 0;
     for p in &files {
         let mut r = read_map(p, &ReadOptions::default());

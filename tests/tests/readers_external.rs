@@ -4,7 +4,6 @@
 //! the project's own copies in `maps/external/` are checked by
 //! `readers_bundled.rs` unconditionally.
 use mtrc::read::{ReadOptions, read_map};
-use std::path::PathBuf;
 
 /// Draws the map layer small: the cell image shows both free and blocked
 /// cells in the legend's colours, and the PNG encodes.
@@ -48,13 +47,7 @@ fn every_external_map_reads() {
         eprintln!("no shared external maps here; skipping");
         return;
     };
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .flat_map(|d| std::fs::read_dir(d.unwrap().path()).into_iter().flatten())
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.is_file())
-        .collect();
-    files.sort();
+    let files = mtr_tests::external_map_files(&dir);
     let mut read = 0;
     for f in &files {
         let mut r = read_map(f, &ReadOptions::default());
