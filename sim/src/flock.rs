@@ -117,6 +117,9 @@ pub struct Flock {
     rng: Rng,
 }
 
+/// Disc samples tried before the nearest-cells fallback places the rest.
+const PLACE_TRIES: u32 = 10_000;
+
 impl Flock {
     /// Deploys `params.count` targets round a random free cell of the
     /// largest free region and draws the first goal.
@@ -137,20 +140,28 @@ impl Flock {
         let start = env.cell_center(comp_cells[rng.below(comp_cells.len() as u64) as usize]);
         let mut targets: Vec<Target> = Vec::with_capacity(params.count as usize);
         let mut radius = (params.count as f32).sqrt() * 0.7 * cs;
+        // The disc never needs to outgrow the map (regression: it grew by
+        // 1.25× every 200 tries without bound, so in a narrow start no
+        // sample landed in the map again and `fig8a` hung at 90 targets).
+        let max_radius = (env.width().max(env.height()) as f32 + 1.0) * cs;
         let mut tries = 0u32;
-        while targets.len() < params.count as usize {
+        while targets.len() < params.count as usize && tries < PLACE_TRIES {
             tries += 1;
             if tries.is_multiple_of(200) {
-                radius *= 1.25;
+                radius = (radius * 1.25).min(max_radius);
             }
             let p = rng.in_disc(start, radius);
             let ok_cell = env
                 .cell_at(p)
                 .is_some_and(|c| comps.label[c as usize] == component);
-            if !ok_cell || !env.line_of_sight(start, p) && tries < 20_000 {
+            if !ok_cell || !env.line_of_sight(start, p) {
                 continue;
             }
-            let min_gap = if tries < 5_000 { 0.6 * cs } else { 0.0 };
+            let min_gap = if tries < PLACE_TRIES / 2 {
+                0.6 * cs
+            } else {
+                0.0
+            };
             if targets
                 .iter()
                 .any(|t| geom::dist2(t.pos, p) < min_gap * min_gap)
@@ -165,6 +176,48 @@ impl Flock {
                     0.3 * params.max_speed * th.sin(),
                 ],
             });
+        }
+        if targets.len() < params.count as usize {
+            // Not enough room in sight of the start (a narrow, winding
+            // start): fill the free cells nearest the start along the free
+            // space, one target per empty cell. There are at least
+            // 2·count cells in the component, so this always finishes.
+            let start_cell = env.cell_at(start).unwrap_or(comp_cells[0]);
+            let field = DistField::new(env, start_cell);
+            let mut order: Vec<u32> = comp_cells.clone();
+            order.sort_by(|&a, &b| {
+                field.dist[a as usize]
+                    .total_cmp(&field.dist[b as usize])
+                    .then(a.cmp(&b))
+            });
+            let mut used = vec![false; env.len() as usize];
+            for t in &targets {
+                if let Some(c) = env.cell_at(t.pos) {
+                    used[c as usize] = true;
+                }
+            }
+            for c in order {
+                if targets.len() >= params.count as usize {
+                    break;
+                }
+                if used[c as usize] {
+                    continue;
+                }
+                used[c as usize] = true;
+                let q = env.cell_center(c);
+                let p = [
+                    q[0] + rng.range(-0.3, 0.3) * cs,
+                    q[1] + rng.range(-0.3, 0.3) * cs,
+                ];
+                let th = rng.range(0.0, core::f32::consts::TAU);
+                targets.push(Target {
+                    pos: p,
+                    vel: [
+                        0.3 * params.max_speed * th.cos(),
+                        0.3 * params.max_speed * th.sin(),
+                    ],
+                });
+            }
         }
         let mut f = Flock {
             params,
@@ -397,6 +450,43 @@ mod tests {
         };
         assert_eq!(run(9), run(9));
         assert_ne!(run(9), run(10));
+    }
+
+    /// A 1-cell serpentine corridor: from any cell only one leg (≤ 21
+    /// cells) is in sight.
+    fn serpentine() -> GridEnv {
+        let mut rows = vec!["#".repeat(23)];
+        for leg in 0..12 {
+            rows.push(format!("#{}#", ".".repeat(21)));
+            let wall = if leg % 2 == 0 {
+                format!("{}.#", "#".repeat(21))
+            } else {
+                format!("#.{}", "#".repeat(21))
+            };
+            rows.push(wall);
+        }
+        rows.pop();
+        rows.push("#".repeat(23));
+        let refs: Vec<&str> = rows.iter().map(|r| r.as_str()).collect();
+        GridEnv::from_ascii(&refs)
+    }
+
+    #[test]
+    fn placement_in_a_narrow_winding_start_finishes() {
+        // Regression: `fig8a` hung at 90–100 targets because the placement
+        // disc grew without bound when the start saw too little free space.
+        let env = serpentine();
+        for seed in 0..24u64 {
+            let f = Flock::new(&env, FlockParams::new(100, 0.25), seed).unwrap();
+            assert_eq!(f.targets.len(), 100, "seed {seed}");
+            for t in &f.targets {
+                assert!(
+                    env.free_at(t.pos),
+                    "seed {seed}: target placed in a wall at {:?}",
+                    t.pos
+                );
+            }
+        }
     }
 
     #[test]
