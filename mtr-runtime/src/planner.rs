@@ -134,6 +134,10 @@ pub struct PlannerConfig {
     pub ghosts: bool,
     /// The "upper bound" camera: no speed limit.
     pub unlimited_speed: bool,
+    /// Keep a stand-off from the group: weight each path point by the share
+    /// of the group's width its view cone can hold from there (see the
+    /// module overview, step 4), so the camera does not sit in the group.
+    pub standoff: bool,
 }
 
 impl Default for PlannerConfig {
@@ -146,6 +150,7 @@ impl Default for PlannerConfig {
             view: View::default(),
             ghosts: true,
             unlimited_speed: false,
+            standoff: true,
         }
     }
 }
@@ -284,6 +289,109 @@ pub struct Planner<'m, const N: usize, const H: usize> {
     /// Foot parameter and unit tangent of the group's centroid on the current path.
     group_foot: f32,
     group_tau: [f32; 2],
+    /// Per slot: the path linearised at the group's foot (for range clipping
+    /// and the stand-off).
+    lin: [Lin; SLOTS],
+    /// Per step: the predicted group's centroid and covariance (stand-off).
+    grp: [Group; H],
+}
+
+/// A path linearised at one parameter: `point(u) ≈ p + (u − f)·len·tau`.
+#[derive(Clone, Copy, Debug)]
+struct Lin {
+    /// Parameter of the linearisation point. [Unit: fraction of the path]
+    f: f32,
+    /// The point. [Unit: world units]
+    p: [f32; 2],
+    /// Unit tangent there.
+    tau: [f32; 2],
+    /// Path length (1 for an empty path). [Unit: world units]
+    len: f32,
+}
+
+const LIN0: Lin = Lin {
+    f: 0.0,
+    p: [0.0; 2],
+    tau: [1.0, 0.0],
+    len: 1.0,
+};
+
+/// The predicted group at one step, for the stand-off weight.
+#[derive(Clone, Copy, Debug)]
+struct Group {
+    /// Centroid. [Unit: world units]
+    c: [f32; 2],
+    /// Covariance (xx, xy, yy). [Unit: world units²]
+    cov: [f32; 3],
+    /// Members counted (0: no stand-off at this step).
+    n: u32,
+}
+
+const GROUP0: Group = Group {
+    c: [0.0; 2],
+    cov: [0.0; 3],
+    n: 0,
+};
+
+/// The stand-off weight of the path points at one step (a `Copy` value
+/// so the bin scan can use it while the planner's bins are borrowed).
+#[derive(Clone, Copy, Debug)]
+struct Standoff {
+    lin: Lin,
+    grp: Group,
+    /// `tan(α/2)`, or 0 when the cone is wide enough for any group (α ≥ π).
+    tan_half: f32,
+}
+
+impl Standoff {
+    /// Share (0..1] of the group's width that fits in the view cone from the
+    /// path point `x` at parameter `u`. The group is taken as the ellipse of
+    /// half-axes `R∥ = 2σ∥` along the line of sight and `R⊥ = 2σ⊥` across it
+    /// (σ² from the covariance, projected on the direction `x → c` and its
+    /// normal). The tangents from `x` to that ellipse make the half angle
+    /// `atan(R⊥ / √(|c − x|² − R∥²))`, so the cone holds the group when
+    /// `√(|c − x|² − R∥²)·tan(α/2) ≥ R⊥`; the weight is the left side over
+    /// the right, capped at 1 (and at least 0.05, so a path that runs only
+    /// through the group still counts its targets). 1 with no stand-off.
+    fn weight(&self, u: f32) -> f32 {
+        if self.tan_half <= 0.0 || self.grp.n < 2 {
+            return 1.0;
+        }
+        let l = self.lin;
+        let x = [
+            l.p[0] + (u - l.f) * l.len * l.tau[0],
+            l.p[1] + (u - l.f) * l.len * l.tau[1],
+        ];
+        let (gx, gy) = (self.grp.c[0] - x[0], self.grp.c[1] - x[1]);
+        let d2 = gx * gx + gy * gy;
+        let [sxx, sxy, syy] = self.grp.cov;
+        // σ⊥² = n⊥ᵀ Σ n⊥ with n⊥ = (−gy, gx)/|g|; σ∥² with (gx, gy)/|g|.
+        let (var_perp, var_along) = if d2 > 0.0 {
+            (
+                (sxx * gy * gy - 2.0 * sxy * gx * gy + syy * gx * gx) / d2,
+                (sxx * gx * gx + 2.0 * sxy * gx * gy + syy * gy * gy) / d2,
+            )
+        } else {
+            (0.5 * (sxx + syy), 0.5 * (sxx + syy))
+        };
+        let r_perp2 = 4.0 * var_perp.max(0.0);
+        if !(r_perp2 > 0.0) {
+            return 1.0;
+        }
+        let depth2 = d2 - 4.0 * var_along.max(0.0);
+        let w = if depth2 > 0.0 {
+            libm::sqrtf(depth2 / r_perp2) * self.tan_half
+        } else {
+            0.0
+        };
+        if w >= 1.0 {
+            1.0
+        } else if w > 0.05 {
+            w
+        } else {
+            0.05
+        }
+    }
 }
 
 impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
@@ -353,6 +461,8 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
             last_spread: 0.0,
             group_foot: 0.0,
             group_tau: [1.0, 0.0],
+            lin: [LIN0; SLOTS],
+            grp: [GROUP0; H],
         }
     }
 
@@ -715,6 +825,7 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
     /// path) the unclipped interval is kept. O(1) per entry.
     fn lookup_intervals(&mut self) {
         let (n, h, ns) = (self.n, self.h, self.n_slots);
+        self.group_stats();
         let mut lin = [(0.0f32, [0.0f32; 2], [1.0f32, 0.0f32], 1.0f32); SLOTS];
         let mut c0 = [0.0f32; 2];
         for k in 0..n {
@@ -742,6 +853,12 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
                 [1.0, 0.0]
             };
             lin[c] = (f, p, tau, if len > 0.0 { len } else { 1.0 });
+            self.lin[c] = Lin {
+                f,
+                p,
+                tau,
+                len: lin[c].3,
+            };
             for i in 0..h {
                 self.iv[c][i][..n].fill(EMPTY);
             }
@@ -781,6 +898,62 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
         }
     }
 
+    /// Centroid and covariance of the predicted targets (visible and
+    /// ghosts) at every step, from their predicted cells' centres.
+    fn group_stats(&mut self) {
+        for i in 0..self.h {
+            let (mut sx, mut sy, mut m) = (0.0f32, 0.0f32, 0u32);
+            for k in 0..self.n {
+                let cell = self.cells[k][i];
+                if cell != u32::MAX {
+                    let q = self.map.cell_center(cell);
+                    sx += q[0];
+                    sy += q[1];
+                    m += 1;
+                }
+            }
+            let mut g = GROUP0;
+            if m > 0 {
+                let c = [sx / m as f32, sy / m as f32];
+                let (mut xx, mut xy, mut yy) = (0.0f32, 0.0f32, 0.0f32);
+                for k in 0..self.n {
+                    let cell = self.cells[k][i];
+                    if cell != u32::MAX {
+                        let q = self.map.cell_center(cell);
+                        let (dx, dy) = (q[0] - c[0], q[1] - c[1]);
+                        xx += dx * dx;
+                        xy += dx * dy;
+                        yy += dy * dy;
+                    }
+                }
+                let k = m as f32;
+                // The cell centres quantise positions; add a cell's variance.
+                let cs2 = self.map.cell_size() * self.map.cell_size() / 12.0;
+                g = Group {
+                    c,
+                    cov: [xx / k + cs2, xy / k, yy / k + cs2],
+                    n: m,
+                };
+            }
+            self.grp[i] = g;
+        }
+    }
+
+    /// The stand-off weight for slot `c` at step `i`.
+    fn standoff(&self, c: usize, i: usize) -> Standoff {
+        let half = 0.5 * self.cfg.view.angle;
+        let tan_half = if !self.cfg.standoff || half >= core::f32::consts::FRAC_PI_2 {
+            0.0
+        } else {
+            libm::tanf(half)
+        };
+        Standoff {
+            lin: self.lin[c],
+            grp: self.grp[i],
+            tan_half,
+        }
+    }
+
     /// Greedy sub-interval choice for slot `c` over steps `from..h`,
     /// starting from the reachable range `r0`. Writes `sub[c][from..k]` and
     /// returns `(k, score)` (k = end of the feasible prefix).
@@ -791,7 +964,8 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
         for i in from..self.h {
             let win = ((r.0 - d).max(0.0), (r.1 + d).min(1.0));
             let prev = 0.5 * (r.0 + r.1);
-            match best_subinterval(&self.iv[c][i][..n], win, prev, &mut self.bins) {
+            let so = self.standoff(c, i);
+            match best_subinterval(&self.iv[c][i][..n], win, prev, so, &mut self.bins) {
                 Some((lo, hi, cnt, sub)) => {
                     self.sub[c][i] = sub;
                     r = (lo, hi);
@@ -903,9 +1077,13 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
                     }
                 }
                 // Move toward the best sub-interval of step 1 anywhere on the path.
-                if let Some((lo, hi, _, _)) =
-                    best_subinterval(&self.iv[0][0][..self.n], (0.0, 1.0), x0, &mut self.bins)
-                {
+                if let Some((lo, hi, _, _)) = best_subinterval(
+                    &self.iv[0][0][..self.n],
+                    (0.0, 1.0),
+                    x0,
+                    self.standoff(0, 0),
+                    &mut self.bins,
+                ) {
                     let goal = 0.5 * (lo + hi);
                     let x = x0 + (goal - x0).clamp(-d, d);
                     self.mode = Mode::OnPath { mtr, x };
@@ -1158,15 +1336,19 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
 }
 
 /// The best sub-interval inside window `win` at one step: the bin centre
-/// seen by most intervals (ties: nearest `prev`), and the exact
-/// intersection of the intervals containing it. Returns the part inside the
-/// window `(lo, hi)`, the count, and the whole sub-interval. When no bin
-/// centre is covered (intervals narrower than a bin), the first interval
-/// meeting the window counts once.
+/// with the highest weighted count — targets whose interval holds it, times
+/// the stand-off weight `so` there (ties: nearest `prev`) — and the exact
+/// intersection of the intervals containing it, cut where the stand-off
+/// weight falls below 0.9× the chosen centre's (so the LP, which pushes
+/// the camera to one end, does not push it into the group). Returns the
+/// part inside the window `(lo, hi)`, the weighted count (rounded) and the
+/// whole sub-interval. When no bin centre is covered (intervals narrower
+/// than a bin), the first interval meeting the window counts once.
 fn best_subinterval(
     iv: &[(f32, f32)],
     win: (f32, f32),
     prev: f32,
+    so: Standoff,
     bins: &mut [i32; BINS + 1],
 ) -> Option<(f32, f32, u32, (f32, f32))> {
     let (wlo, whi) = win;
@@ -1198,19 +1380,21 @@ fn best_subinterval(
         return None;
     }
     let mut run = 0;
-    let mut best: Option<(usize, i32, f32)> = None;
+    let mut best: Option<(usize, f32, f32, f32)> = None;
     for j in jlo..=jhi {
         run += bins[j];
         if run <= 0 {
             continue;
         }
         let c = (j as f32 + 0.5) / b;
+        let w = so.weight(c);
+        let score = run as f32 * w;
         let off = (c - prev).abs();
-        if best.is_none_or(|bb| run > bb.1 || (run == bb.1 && off < bb.2)) {
-            best = Some((j, run, off));
+        if best.is_none_or(|bb| score > bb.1 || (score == bb.1 && off < bb.2)) {
+            best = Some((j, score, off, w));
         }
     }
-    let Some((j, cnt, _)) = best else {
+    let Some((j, score, _, w)) = best else {
         let &(s, t) = iv.iter().find(|(s, t)| s.max(wlo) <= t.min(whi))?;
         return Some((s.max(wlo), t.min(whi), 1, (s, t)));
     };
@@ -1222,7 +1406,23 @@ fn best_subinterval(
             t = t.min(z);
         }
     }
-    Some((s.max(wlo), t.min(whi), cnt as u32, (s, t)))
+    if w < 1.0 || so.weight(s) < 0.9 * w || so.weight(t) < 0.9 * w {
+        // Walk out from the chosen centre, one bin at a time, while the
+        // weight stays within 0.9 of it (≤ BINS evaluations per side).
+        let floor = 0.9 * w;
+        let mut lo = c;
+        while lo - 1.0 / b >= s && so.weight(lo - 1.0 / b) >= floor {
+            lo -= 1.0 / b;
+        }
+        let mut hi = c;
+        while hi + 1.0 / b <= t && so.weight(hi + 1.0 / b) >= floor {
+            hi += 1.0 / b;
+        }
+        s = if lo - 1.0 / b < s { s } else { lo };
+        t = if hi + 1.0 / b > t { t } else { hi };
+    }
+    let cnt = libm::roundf(score).max(1.0) as u32;
+    Some((s.max(wlo), t.min(whi), cnt, (s, t)))
 }
 
 fn move_toward(p: [f32; 2], q: [f32; 2], step: f32) -> [f32; 2] {

@@ -34,6 +34,7 @@ pub fn config(map: &MtrMap) -> PlannerConfig {
         },
         ghosts: true,
         unlimited_speed: false,
+        standoff: true,
     }
 }
 

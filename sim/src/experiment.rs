@@ -115,6 +115,9 @@ pub struct SimParams {
     pub io_candidates: u32,
     /// VAR roadmap.
     pub roadmap: RoadmapParams,
+    /// MTR cameras keep a stand-off from the group (on by default; off
+    /// reproduces the planner before the stand-off, for comparison).
+    pub mtr_standoff: bool,
 }
 
 impl Default for SimParams {
@@ -130,6 +133,7 @@ impl Default for SimParams {
                 rays: 16,
                 max_range: 40.0,
             },
+            mtr_standoff: true,
         }
     }
 }
@@ -145,6 +149,7 @@ impl SimParams {
             },
             speed: self.camera_speed * cs,
             target_speed: self.camera_speed * speed_ratio * cs,
+            mtr_standoff: self.mtr_standoff,
         }
     }
 }

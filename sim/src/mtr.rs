@@ -100,6 +100,7 @@ impl<'m> MtrCamera<'m> {
             view: rt_view(&p.view),
             ghosts: kind != CameraKind::MtrNoGhost,
             unlimited_speed: kind == CameraKind::Upper,
+            standoff: p.mtr_standoff,
         }
     }
 

@@ -25,6 +25,7 @@ fn params() -> CameraParams {
         },
         speed: 0.5,
         target_speed: 0.25,
+        mtr_standoff: true,
     }
 }
 
@@ -147,6 +148,7 @@ fn io_moves_out_of_an_occluded_spot() {
         },
         speed: 0.5,
         target_speed: 0.1,
+        mtr_standoff: true,
     };
     let seen: Vec<Seen> = [
         [12.5, 1.5],
@@ -268,6 +270,7 @@ fn var_with_few_targets_visible_heads_round_the_wall() {
         },
         speed: 0.5,
         target_speed: 0.25,
+        mtr_standoff: true,
     };
     let rm = Roadmap::new(
         &env,

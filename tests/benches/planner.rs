@@ -145,6 +145,7 @@ fn main() {
             },
             ghosts: true,
             unlimited_speed: false,
+            standoff: true,
         };
         for n in [10usize, 50, 100] {
             let frames = record(&map, n, 300, &cfg);

@@ -150,6 +150,7 @@ fn config(r: &mut Rng, cs: f32) -> PlannerConfig {
         },
         ghosts: !r.one_in(3),
         unlimited_speed: r.one_in(6),
+        standoff: !r.one_in(3),
     }
 }
 

@@ -78,6 +78,10 @@ pub struct ViewArgs {
     /// Camera maximum speed. [Unit: cells per step]
     #[arg(long, default_value_t = 0.5)]
     pub camera_speed: f32,
+    /// MTR cameras: no stand-off from the group (the planner as it was
+    /// before the stand-off; for comparisons).
+    #[arg(long)]
+    pub no_standoff: bool,
 }
 
 impl ViewArgs {
@@ -104,6 +108,7 @@ impl ViewArgs {
             r_near: self.r_near,
             r_far: self.r_far,
             camera_speed: self.camera_speed,
+            mtr_standoff: !self.no_standoff,
             ..SimParams::default()
         };
         sim.roadmap.max_range = self.r_far;

@@ -43,6 +43,9 @@ pub struct CameraParams {
     pub speed: f32,
     /// Target maximum speed (known to the cameras). [Unit: world units / step]
     pub target_speed: f32,
+    /// MTR cameras only: keep a stand-off from the group
+    /// (`mtr_runtime::PlannerConfig::standoff`).
+    pub mtr_standoff: bool,
 }
 
 impl CameraParams {

@@ -148,6 +148,7 @@ pub fn config() -> PlannerConfig {
         },
         ghosts: true,
         unlimited_speed: false,
+        standoff: true,
     }
 }
 
