@@ -351,8 +351,9 @@ impl Standoff {
     /// normal). The tangents from `x` to that ellipse make the half angle
     /// `atan(R⊥ / √(|c − x|² − R∥²))`, so the cone holds the group when
     /// `√(|c − x|² − R∥²)·tan(α/2) ≥ R⊥`; the weight is the left side over
-    /// the right, capped at 1 (and at least 0.05, so a path that runs only
-    /// through the group still counts its targets). 1 with no stand-off.
+    /// 1.2× the right (a margin), capped at 1 (and at least 0.02–0.05, growing away from
+    /// the centroid, so a path that runs only through the group still counts
+    /// its targets). 1 with no stand-off.
     fn weight(&self, u: f32) -> f32 {
         if self.tan_half <= 0.0 || self.grp.n < 2 {
             return 1.0;
@@ -378,19 +379,26 @@ impl Standoff {
         if !(r_perp2 > 0.0) {
             return 1.0;
         }
-        let depth2 = d2 - 4.0 * var_along.max(0.0);
+        let r_along2 = 4.0 * var_along.max(0.0);
+        let depth2 = d2 - r_along2;
         let w = if depth2 > 0.0 {
-            libm::sqrtf(depth2 / r_perp2) * self.tan_half
+            // 1.2: a margin for the ellipse model (2σ does not hold every
+            // member) and for the camera's lag.
+            libm::sqrtf(depth2 / r_perp2) * self.tan_half / 1.2
         } else {
             0.0
         };
-        if w >= 1.0 {
-            1.0
-        } else if w > 0.05 {
-            w
+        // Inside the group the floor still grows with the distance from
+        // the centroid, so a camera in the middle of it has a way out
+        // (regression: a flat floor tied every nearby point and the camera
+        // stayed inside a standing group).
+        let out = if r_along2 > 0.0 {
+            libm::sqrtf(d2 / r_along2).min(1.0)
         } else {
-            0.05
-        }
+            1.0
+        };
+        let floor = 0.02 + 0.03 * out;
+        if w >= 1.0 { 1.0 } else { w.max(floor) }
     }
 }
 
@@ -1027,7 +1035,11 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
             let dir = if nb.a >= x0 { 1.0 } else { -1.0 };
             for i in 0..arrive.min(self.h) {
                 let xi = x0 + dir * (d * (i + 1) as f32).min(travel);
-                score += self.count_at(0, i, xi);
+                // Weighted like the greedy's counts (regression: unweighted
+                // travel counts made every switch beat a stand-off stay plan,
+                // and the camera shuttled between two meeting points).
+                let w = self.standoff(0, i).weight(xi);
+                score += libm::roundf(self.count_at(0, i, xi) as f32 * w) as u32;
             }
             if arrive < self.h {
                 let (_, s) = self.greedy(c, arrive, (nb.b, nb.b), self.reach(nb.mtr));

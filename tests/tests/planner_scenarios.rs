@@ -331,3 +331,62 @@ fn upper_bound_camera_is_at_least_as_good() {
     // is not better frame by frame; it must be in the same range.
     assert!(upper >= 0.9 * normal, "upper {upper} vs normal {normal}");
 }
+
+/// A wide hall: its supporting path runs along the middle row.
+const HALL: &[&str] = &[
+    "##########################################",
+    "#........................................#",
+    "#........................................#",
+    "#........................................#",
+    "#........................................#",
+    "#........................................#",
+    "#........................................#",
+    "#........................................#",
+    "#........................................#",
+    "#........................................#",
+    "##########################################",
+];
+
+/// 21 standing targets in 3 rows × 7 columns round the hall's middle.
+fn standing_group() -> Vec<Walker> {
+    let mut w = Vec::new();
+    for r in 0..3 {
+        for c in 0..7 {
+            let p = [17.4 + 1.2 * c as f32, 4.3 + 1.2 * r as f32];
+            w.push(Walker::new(&[p]));
+        }
+    }
+    w
+}
+
+#[test]
+fn standoff_backs_out_of_a_group_it_starts_inside() {
+    // The camera starts in the middle of a standing group: from there a
+    // 92° cone holds about a third of it. Every path point sees every
+    // target (one open hall), so line of sight alone gives no reason to
+    // move; the stand-off must take the camera far enough out that the
+    // whole group fits in the cone.
+    let bytes = compile_bytes(&ascii_map("hall", HALL));
+    let map = MtrMap::from_bytes(&bytes).unwrap();
+    let start = CameraPose {
+        pos: [21.0, 5.5],
+        heading: 0.0,
+    };
+    let mut cfg = config();
+    cfg.standoff = true;
+    let run = simulate::<32, 20>(map, cfg, start, &mut standing_group(), 200);
+    let tail = &run.visible[150..];
+    assert!(
+        tail.iter().all(|&v| v >= 20),
+        "with the stand-off the camera should see (almost) all 21: {tail:?}"
+    );
+    // Control: the scene does discriminate. Without the stand-off the
+    // camera has no reason to leave the group and sees much less of it.
+    cfg.standoff = false;
+    let run = simulate::<32, 20>(map, cfg, start, &mut standing_group(), 200);
+    let tail = &run.visible[150..];
+    assert!(
+        tail.iter().any(|&v| v <= 15),
+        "without the stand-off the camera was expected to stay inside: {tail:?}"
+    );
+}
