@@ -23,11 +23,19 @@
 //!    (a difference array, O(n + BINS)); among centres the camera can reach
 //!    from the previous step's chosen range (the reach is the *camera's*
 //!    v_C·Δt/|π| — the paper's "v_T^max Δt" there can only mean the camera's
-//!    reach), the one seen by most targets wins (ties: nearest the previous
-//!    choice), and its exact sub-interval (the intersection of the
-//!    intervals containing it) is chosen. This forward greedy keeps the
-//!    chain feasible by construction; when no target interval is reachable
-//!    at step k the horizon is reduced to k − 1 (`HORIZON_REDUCED`).
+//!    reach), the one with the highest *weighted* count wins (ties:
+//!    nearest the previous choice), and its exact sub-interval (the
+//!    intersection of the intervals containing it) is chosen. **Stand-off**
+//!    (`PlannerConfig::standoff`, on by default; not in the paper): the
+//!    count at a path point is weighted by the share of the predicted
+//!    group's width the view cone can hold from there (the group as the
+//!    ellipse of its covariance at that step, `Standoff::weight`), and the chosen
+//!    sub-interval is cut where that weight falls below 0.9× the chosen
+//!    point's — line of sight alone rewards a camera in the middle of the
+//!    group, where a 90° cone holds a quarter of it. This forward greedy
+//!    keeps the chain feasible by construction; when no target interval is
+//!    reachable at step k the horizon is reduced to k − 1
+//!    (`HORIZON_REDUCED`).
 //! 5. **Canonical following problem** (sound Eq. 4): `s_i ≤ x_i ≤ t_i` on the
 //!    chosen sub-intervals, `|x_1 − x_0| ≤ d`, `|x_{i+1} − x_i| ≤ d`,
 //!    `d = v_C·Δt/|π|`, objective `max Σ x_i` when the group moves toward
