@@ -123,6 +123,8 @@ fn main() {
         "| map | n | targets used | step µs (median) | floor µs (median) | ratio | replanned | "
     );
     println!("|---|---|---|---|---|---|---|");
+    // Rows: all targets; seen only (ghosts fill in); all targets with the
+    // stand-off off (its cost, same run).
     for name in ["bars", "islands"] {
         let m = read_map(
             &root.join(format!("maps/{name}.geojson")),
@@ -149,7 +151,8 @@ fn main() {
         };
         for n in [10usize, 50, 100] {
             let frames = record(&map, n, 300, &cfg);
-            for realistic in [false, true] {
+            for (realistic, standoff) in [(false, true), (true, true), (false, false)] {
+                let cfg = PlannerConfig { standoff, ..cfg };
                 let start = CameraPose {
                     pos: frames[0][0].pos,
                     heading: 0.0,
@@ -184,12 +187,13 @@ fn main() {
                 let (s, f) = (median(steps), median(floors));
                 let k = 3 * frames.len();
                 println!(
-                    "| {name}{} | {n} | {:.1} | {s:.2} | {f:.2} | {:.2} | {:.0}% |",
+                    "| {name}{}{} | {n} | {:.1} | {s:.2} | {f:.2} | {:.2} | {:.0}% |",
                     if realistic {
                         " (seen only, ghosts)"
                     } else {
                         ""
                     },
+                    if standoff { "" } else { " (no stand-off)" },
                     used as f64 / k as f64,
                     s / f,
                     100.0 * replans as f64 / k as f64
