@@ -142,7 +142,7 @@ impl Flock {
         let mut radius = (params.count as f32).sqrt() * 0.7 * cs;
         // The disc never needs to outgrow the map (regression: it grew by
         // 1.25× every 200 tries without bound, so in a narrow start no
-        // sample landed in the map again and `fig8a` hung at 90 targets).
+        // sample landed in the map again and `fig8a --runs 2` hung).
         let max_radius = (env.width().max(env.height()) as f32 + 1.0) * cs;
         let mut tries = 0u32;
         while targets.len() < params.count as usize && tries < PLACE_TRIES {
@@ -473,8 +473,8 @@ mod tests {
 
     #[test]
     fn placement_in_a_narrow_winding_start_finishes() {
-        // Regression: `fig8a` hung at 90–100 targets because the placement
-        // disc grew without bound when the start saw too little free space.
+        // Regression: `fig8a --runs 2` hung because the placement disc grew
+        // without bound when the start saw too little free space.
         let env = serpentine();
         for seed in 0..24u64 {
             let f = Flock::new(&env, FlockParams::new(100, 0.25), seed).unwrap();
