@@ -18,7 +18,7 @@ $M experiment fig6 --cameras mtr,upper --runs 8 --steps 10000 --out results/fig6
 $M experiment fig6 --cameras mtr,upper --no-standoff --runs 8 --steps 10000 --out results/fig6-nostandoff
 $M experiment fig6 --r-far 20 --cameras $C --runs 8 --steps 4000 --out results/fig6-rfar20
 $M experiment maps --cameras $C --out results/maps-main
-$M experiment fig8b --cameras $C --runs 8 --steps 10000 --out results/fig8b-main
+$M experiment fig8b --cameras $C --out results/fig8b-main
 $M experiment fig8a --cameras $C --runs 8 --steps 10000 --out results/fig8a-main
 # Planning time of all seven cameras in one process, one thread (run on an idle machine).
 $M experiment fig6 --map maps/bars.geojson --runs 2 --steps 500 --threads 1 --out results/bench-bars
