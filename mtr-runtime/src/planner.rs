@@ -302,6 +302,8 @@ pub struct Planner<'m, const N: usize, const H: usize> {
     lin: [Lin; SLOTS],
     /// Per step: the predicted group's centroid and covariance (stand-off).
     grp: [Group; H],
+    /// `tan(α/2)` for the stand-off, 0 when it is off or α ≥ π (from `cfg`).
+    tan_half: f32,
 }
 
 /// A path linearised at one parameter: `point(u) ≈ p + (u − f)·len·tau`.
@@ -434,6 +436,12 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
             cfg.view.r_far = cfg.view.r_near.max(d.view.r_far);
         }
         let h = (cfg.horizon as usize).clamp(1, H.max(1)).min(H);
+        let half = 0.5 * cfg.view.angle;
+        let tan_half = if !cfg.standoff || half >= core::f32::consts::FRAC_PI_2 {
+            0.0
+        } else {
+            libm::tanf(half)
+        };
         let mut pose = start;
         if !(pose.pos[0].is_finite() && pose.pos[1].is_finite()) {
             pose.pos = map.origin();
@@ -479,6 +487,7 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
             group_tau: [1.0, 0.0],
             lin: [LIN0; SLOTS],
             grp: [GROUP0; H],
+            tan_half,
         }
     }
 
@@ -841,8 +850,9 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
     /// path) the unclipped interval is kept. O(1) per entry.
     fn lookup_intervals(&mut self) {
         let (n, h, ns) = (self.n, self.h, self.n_slots);
-        self.group_stats();
-        let mut lin = [(0.0f32, [0.0f32; 2], [1.0f32, 0.0f32], 1.0f32); SLOTS];
+        if self.cfg.standoff {
+            self.group_stats();
+        }
         let mut c0 = [0.0f32; 2];
         for k in 0..n {
             c0[0] += self.pos[k][0] / n as f32;
@@ -868,20 +878,19 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
             } else {
                 [1.0, 0.0]
             };
-            lin[c] = (f, p, tau, if len > 0.0 { len } else { 1.0 });
             self.lin[c] = Lin {
                 f,
                 p,
                 tau,
-                len: lin[c].3,
+                len: if len > 0.0 { len } else { 1.0 },
             };
             for i in 0..h {
                 self.iv[c][i][..n].fill(EMPTY);
             }
             self.cnt[c][..h].fill(0);
         }
-        self.group_foot = lin[0].0;
-        self.group_tau = lin[0].2;
+        self.group_foot = self.lin[0].f;
+        self.group_tau = self.lin[0].tau;
         for k in 0..n {
             for i in 0..h {
                 let cell = self.cells[k][i];
@@ -892,7 +901,7 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
                             if q[0].is_nan() {
                                 q = self.map.cell_center(cell);
                             }
-                            let (f, p, tau, len) = lin[c];
+                            let Lin { f, p, tau, len } = self.lin[c];
                             let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
                             let foot = f + (dx * tau[0] + dy * tau[1]) / len;
                             let perp = dx * tau[1] - dy * tau[0];
@@ -957,16 +966,10 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
 
     /// The stand-off weight for slot `c` at step `i`.
     fn standoff(&self, c: usize, i: usize) -> Standoff {
-        let half = 0.5 * self.cfg.view.angle;
-        let tan_half = if !self.cfg.standoff || half >= core::f32::consts::FRAC_PI_2 {
-            0.0
-        } else {
-            libm::tanf(half)
-        };
         Standoff {
             lin: self.lin[c],
             grp: self.grp[i],
-            tan_half,
+            tan_half: self.tan_half,
         }
     }
 

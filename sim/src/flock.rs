@@ -117,6 +117,17 @@ pub struct Flock {
     rng: Rng,
 }
 
+impl Target {
+    /// A new target at `p` heading in a random direction at 0.3× `max_speed`.
+    fn spawn(p: V2, max_speed: f32, rng: &mut Rng) -> Target {
+        let th = rng.range(0.0, core::f32::consts::TAU);
+        Target {
+            pos: p,
+            vel: [0.3 * max_speed * th.cos(), 0.3 * max_speed * th.sin()],
+        }
+    }
+}
+
 /// Disc samples tried before the nearest-cells fallback places the rest.
 const PLACE_TRIES: u32 = 10_000;
 
@@ -168,14 +179,7 @@ impl Flock {
             {
                 continue;
             }
-            let th = rng.range(0.0, core::f32::consts::TAU);
-            targets.push(Target {
-                pos: p,
-                vel: [
-                    0.3 * params.max_speed * th.cos(),
-                    0.3 * params.max_speed * th.sin(),
-                ],
-            });
+            targets.push(Target::spawn(p, params.max_speed, &mut rng));
         }
         if targets.len() < params.count as usize {
             // Not enough room in sight of the start (a narrow, winding
@@ -209,14 +213,7 @@ impl Flock {
                     q[0] + rng.range(-0.3, 0.3) * cs,
                     q[1] + rng.range(-0.3, 0.3) * cs,
                 ];
-                let th = rng.range(0.0, core::f32::consts::TAU);
-                targets.push(Target {
-                    pos: p,
-                    vel: [
-                        0.3 * params.max_speed * th.cos(),
-                        0.3 * params.max_speed * th.sin(),
-                    ],
-                });
+                targets.push(Target::spawn(p, params.max_speed, &mut rng));
             }
         }
         let mut f = Flock {
