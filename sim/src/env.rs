@@ -49,6 +49,13 @@ pub trait Env: Sync {
     fn line_of_sight(&self, a: V2, b: V2) -> bool;
     /// Does a camera at `cam` with `view` see a target at `p`?
     fn sees(&self, cam: &Pose, view: &View, p: V2) -> bool;
+    /// The range-and-angle half of [`Env::sees`], without occlusion.
+    /// Contract: `sees(cam, view, p) == in_view(cam, view, p) &&
+    /// line_of_sight(cam.pos, p)`, so a camera may count cone hits first
+    /// and spend line-of-sight tests only where they can change its choice.
+    fn in_view(&self, cam: &Pose, view: &View, p: V2) -> bool {
+        in_cone(cam, view, p)
+    }
 
     /// Number of cells.
     fn len(&self) -> u32 {

@@ -65,6 +65,16 @@ impl Env for MtrEnv<'_> {
             p,
         )
     }
+    fn in_view(&self, cam: &Pose, view: &View, p: V2) -> bool {
+        mtr_runtime::camera::in_view_cone(
+            &CameraPose {
+                pos: cam.pos,
+                heading: cam.heading,
+            },
+            &rt_view(view),
+            p,
+        )
+    }
     fn cell_at(&self, p: V2) -> Option<u32> {
         self.map.cell_at(p)
     }

@@ -94,7 +94,9 @@ pub fn best_heading(pos: V2, view: &View, points: &[V2], fallback: f32) -> f32 {
             _ => fallback,
         };
     }
-    angs.sort_by(f32::total_cmp);
+    // Equal keys are equal bits under `total_cmp`, so an unstable sort gives
+    // the same slice as a stable one, faster.
+    angs.sort_unstable_by(f32::total_cmp);
     let n = angs.len();
     let tau = core::f32::consts::TAU;
     let width = view.angle.min(tau);
