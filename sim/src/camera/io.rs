@@ -8,8 +8,12 @@
 //! position first, so ties keep the camera still); each candidate looks
 //! along [`best_heading`] over all predicted points; a target whose
 //! prediction sample fails 4 times predicts its current position. The
-//! cost is `k · |visible| · candidates` seen tests per step — why the paper
-//! calls IO slow.
+//! cost is up to `k · |visible| · candidates` seen tests per step — why the
+//! paper calls IO slow. Only a strictly better score replaces the best
+//! candidate, so each candidate counts cone hits first (cheap) and stops
+//! testing lines of sight once it cannot beat the best so far: the same
+//! choice as counting every seen test, at about a third of the cost
+//! (`score_at_least`, tested against the full count).
 use super::{Camera, CameraParams, Observation, best_heading};
 use crate::env::{Env, Pose};
 use crate::geom::V2;
