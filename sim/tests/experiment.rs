@@ -125,3 +125,25 @@ fn csv_round_trips_and_combined_rows_sort_in_paper_order() {
             .contains("targets")
     );
 }
+
+/// `mtrc experiment --combine` builds its tables from CSV files. With four
+/// decimals in the CSV, a mean of 0.21753 was written 0.2175 and shown
+/// 0.217 in the combined table but 0.218 in the direct one (seen in the
+/// Fig. 6 IO rows). The CSV now keeps six decimals of the visibility.
+#[test]
+fn combined_table_shows_the_same_digits_as_the_direct_one() {
+    let s = scene("room");
+    let scenes: [&dyn Scene; 1] = [&s];
+    let mut rows = run_experiment(&scenes, &spec(3), &|_, _| {}).unwrap();
+    for (i, r) in rows.iter_mut().enumerate() {
+        r.visibility_mean = [0.21753, 0.05953, 0.9137498][i % 3];
+        r.visibility_std = [0.05953, 0.0864, 0.21753][i % 3];
+    }
+    let back = mtr_sim::report::parse_csv(&mtr_sim::report::csv(&rows)).unwrap();
+    let sweep = mtr_sim::experiment::Sweep::None;
+    assert_eq!(
+        mtr_sim::report::markdown("t", &back, sweep),
+        mtr_sim::report::markdown("t", &rows, sweep)
+    );
+    assert!(mtr_sim::report::markdown("t", &back, sweep).contains("0.218 ± 0.060"));
+}

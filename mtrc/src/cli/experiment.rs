@@ -175,10 +175,17 @@ fn combine(
             protocols.push(p);
         }
     }
-    let title = format!(
-        "{name}: normalized visibility ({} per point; see the runs and steps columns)",
-        protocols.join(" / ")
-    );
+    let title = if protocols.len() > 1 {
+        format!(
+            "{name}: normalized visibility ({} per point; see the runs and steps columns)",
+            protocols.join(" / ")
+        )
+    } else {
+        format!(
+            "{name}: normalized visibility, {} per point (combined from several runs of the command)",
+            protocols.join("")
+        )
+    };
     write_tables(name, &title, &rows, sweep, out)
 }
 
