@@ -20,6 +20,9 @@ $M experiment fig6 --cameras mtr,upper --no-standoff --runs 8 --steps 10000 --ou
 $M experiment fig6 --r-far 20 --cameras $C --runs 8 --steps 4000 --out results/fig6-rfar20
 $M experiment maps --cameras $C --out results/maps-main
 $M experiment fig8b --cameras $C --out results/fig8b-main
+$M experiment fig8b --cameras io-25 --runs 8 --steps 4000 --out results/fig8b-io
+$M experiment fig8b --cameras $C --runs 8 --steps 4000 --out results/fig8b-8x4000
+$M experiment fig8b --combine results/fig8b-8x4000/fig8b.csv --combine results/fig8b-io/fig8b.csv --out results/fig8b-paired
 $M experiment fig8a --cameras $C --out results/fig8a-main
 # Planning time of all seven cameras in one process, one thread (run on an idle machine).
 $M experiment fig6 --map maps/bars.geojson --runs 2 --steps 500 --threads 1 --out results/bench-bars
