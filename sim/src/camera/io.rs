@@ -114,7 +114,12 @@ fn score_at_least(
     scratch: &mut Vec<V2>,
 ) -> u32 {
     scratch.clear();
-    scratch.extend(points.iter().copied().filter(|p| env.in_view(pose, view, *p)));
+    scratch.extend(
+        points
+            .iter()
+            .copied()
+            .filter(|p| env.in_view(pose, view, *p)),
+    );
     let mut left = scratch.len() as u32;
     if left < floor {
         return 0;
