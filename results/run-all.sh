@@ -19,6 +19,9 @@ $M experiment fig6 --cameras mtr,upper --runs 8 --steps 10000 --out results/fig6
 $M experiment fig6 --cameras mtr,upper --no-standoff --runs 8 --steps 10000 --out results/fig6-nostandoff
 $M experiment fig6 --r-far 20 --cameras $C --runs 8 --steps 4000 --out results/fig6-rfar20
 $M experiment maps --cameras $C --out results/maps-main
+$M experiment maps --cameras io-25 --runs 8 --steps 4000 --out results/maps-io
+$M experiment maps --cameras $C --runs 8 --steps 4000 --out results/maps-8x4000
+$M experiment maps --combine results/maps-8x4000/maps.csv --combine results/maps-io/maps.csv --out results/maps-paired
 $M experiment fig8b --cameras $C --out results/fig8b-main
 $M experiment fig8b --cameras io-25 --runs 8 --steps 4000 --out results/fig8b-io
 $M experiment fig8b --cameras $C --runs 8 --steps 4000 --out results/fig8b-8x4000
