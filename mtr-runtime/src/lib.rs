@@ -28,4 +28,7 @@ pub mod scenario;
 pub use camera::{CameraPose, View, sees};
 pub use map::{Entries, Entry, MtrMap};
 pub use mtr_format::{Check, LoadError};
-pub use planner::{Planner, PlannerConfig, Status, StepOutput, TargetObs};
+pub use planner::{
+    BufError, BufPlanner, MAX_CAPACITY, MAX_HORIZON, Planner, PlannerConfig, PlannerLayout, Status,
+    StepOutput, TargetObs,
+};

@@ -13,7 +13,7 @@
 
 use crate::camera::{CameraPose, View, sees};
 use crate::map::MtrMap;
-use crate::planner::{Planner, PlannerConfig, StepOutput, TargetObs};
+use crate::planner::{BufPlanner, Planner, PlannerConfig, StepOutput, TargetObs};
 use crate::predict::{advance, clip_speed};
 
 /// Group size of the scenario.
@@ -38,8 +38,58 @@ pub fn config(map: &MtrMap) -> PlannerConfig {
     }
 }
 
-/// Run `frames` frames, calling `each(frame, &output)` after every step.
-pub fn run<F: FnMut(u32, &StepOutput)>(map: MtrMap, frames: u32, mut each: F) {
+/// A planner the scenario can drive: both forms of the MTR planner are one.
+pub trait Camera {
+    /// One frame (see [`Planner::step`]).
+    fn step(&mut self, seen: &[TargetObs], group_size: u32) -> StepOutput;
+}
+
+impl<const N: usize, const H: usize> Camera for Planner<'_, N, H> {
+    fn step(&mut self, seen: &[TargetObs], group_size: u32) -> StepOutput {
+        Planner::step(self, seen, group_size)
+    }
+}
+
+impl Camera for BufPlanner<'_, '_> {
+    fn step(&mut self, seen: &[TargetObs], group_size: u32) -> StepOutput {
+        BufPlanner::step(self, seen, group_size)
+    }
+}
+
+/// The camera's pose at the scenario's start (the group's starting centre).
+pub fn start_pose(map: &MtrMap) -> CameraPose {
+    let cs = map.cell_size();
+    let c0 = if map.mtr_count() > 0 && map.path_length(0) > 0.0 {
+        map.path_point(0, 0.0)
+    } else {
+        let o = map.origin();
+        [
+            o[0] + 0.5 * cs * map.width() as f32,
+            o[1] + 0.5 * cs * map.height() as f32,
+        ]
+    };
+    CameraPose {
+        pos: c0,
+        heading: 0.0,
+    }
+}
+
+/// Run `frames` frames with a `Planner<16, 20>` made with [`config`] at
+/// [`start_pose`], calling `each(frame, &output)` after every step.
+pub fn run<F: FnMut(u32, &StepOutput)>(map: MtrMap, frames: u32, each: F) {
+    let mut planner: Planner<16, 20> = Planner::new(map, config(&map), start_pose(&map));
+    run_with(map, &mut planner, frames, each);
+}
+
+/// Run `frames` frames driving `camera`, which must have been made for
+/// `map` with [`config`] at [`start_pose`] (any capacity ≥ [`GROUP`]
+/// gives the same poses as [`run`]).
+pub fn run_with<C: Camera, F: FnMut(u32, &StepOutput)>(
+    map: MtrMap,
+    camera: &mut C,
+    frames: u32,
+    mut each: F,
+) {
     let cfg = config(&map);
     let cs = map.cell_size();
     let len = map.path_length(0);
@@ -67,14 +117,10 @@ pub fn run<F: FnMut(u32, &StepOutput)>(map: MtrMap, frames: u32, mut each: F) {
             ((k / 3) as f32 - 1.0) * 0.8 * cs,
         ];
     }
-    let c0 = centre_at(0.0);
+    let start = start_pose(&map);
+    let c0 = start.pos;
     let mut pos = [c0; GROUP];
     let mut vel = [[0.0f32; 2]; GROUP];
-    let start = CameraPose {
-        pos: c0,
-        heading: 0.0,
-    };
-    let mut planner: Planner<16, 20> = Planner::new(map, cfg, start);
     let mut pose = start;
     let (mut s, mut dir) = (0.0f32, 1.0f32);
     let mut seen = [TargetObs::default(); GROUP];
@@ -89,7 +135,7 @@ pub fn run<F: FnMut(u32, &StepOutput)>(map: MtrMap, frames: u32, mut each: F) {
                 n += 1;
             }
         }
-        let out = planner.step(&seen[..n], GROUP as u32);
+        let out = camera.step(&seen[..n], GROUP as u32);
         pose = out.pose;
         each(f, &out);
         // Move the group.
@@ -120,8 +166,14 @@ pub fn run<F: FnMut(u32, &StepOutput)>(map: MtrMap, frames: u32, mut each: F) {
 
 /// FNV-1a 32 over the bits of every pose (x, y, heading), frame by frame.
 pub fn digest(map: MtrMap, frames: u32) -> u32 {
+    let mut planner: Planner<16, 20> = Planner::new(map, config(&map), start_pose(&map));
+    digest_with(map, &mut planner, frames)
+}
+
+/// [`digest`] of the scenario driving `camera` (made as for [`run_with`]).
+pub fn digest_with<C: Camera>(map: MtrMap, camera: &mut C, frames: u32) -> u32 {
     let mut h: u32 = 0x811c_9dc5;
-    run(map, frames, |_, out| {
+    run_with(map, camera, frames, |_, out| {
         for w in [
             out.pose.pos[0].to_bits(),
             out.pose.pos[1].to_bits(),

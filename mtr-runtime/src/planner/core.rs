@@ -1,0 +1,1099 @@
+//! The planner's step, over its two halves of state: [`State`] (inline,
+//! grows with the horizon `H` only) and [`Work`] (the per-target tables,
+//! borrowed; see [`super::memory`]). The steps are those of the module
+//! overview of [`super`]; every function here is one of them.
+// `!(a <= b)` is deliberate: it also rejects NaN. Index loops walk
+// parallel fixed arrays.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
+use super::memory::{EMPTY, Work};
+use super::standoff::{GROUP0, Group, LIN0, Lin, Standoff};
+use super::subinterval::best_subinterval;
+use super::{BINS, MAX_NEIGHBOURS, PlannerConfig, SLOTS, Status, StepOutput, TargetObs};
+use crate::camera::{CameraPose, wrap_angle};
+use crate::chain::{Direction, solve_chain};
+use crate::ghost::{ghost_radius, place_ghosts};
+use crate::lp::{Lp, LpStatus};
+use crate::map::MtrMap;
+use crate::predict::{advance, clip_speed};
+use crate::route::Router;
+use core::f32::consts::TAU;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Mode {
+    /// Heading for `(mtr, param)`; `None` = goal not chosen yet.
+    Approach(Option<(u32, f32)>),
+    /// On MTR `mtr`'s path at parameter `x`.
+    OnPath { mtr: u32, x: f32 },
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Neighbour {
+    mtr: u32,
+    /// Meeting parameter on the current path.
+    a: f32,
+    /// Meeting parameter on the neighbour's path.
+    b: f32,
+    /// Distance between the two meeting points. [Unit: world units]
+    gap: f32,
+}
+
+/// The planner's state that does not grow with the number of targets.
+#[derive(Clone, Debug)]
+pub(crate) struct State<'m, const H: usize> {
+    pub(crate) map: MtrMap<'m>,
+    pub(crate) cfg: PlannerConfig,
+    /// Horizon in use, `1..=H`. [Unit: steps]
+    pub(crate) h: usize,
+    pub(crate) pose: CameraPose,
+    pub(crate) mode: Mode,
+    /// Targets in the tables: `[0, n_vis)` visible, `[n_vis, n)` ghosts.
+    pub(crate) n: usize,
+    pub(crate) n_vis: usize,
+    slot_mtr: [u32; SLOTS],
+    n_slots: usize,
+    /// Slot 0's chosen sub-intervals per step. [Unit: path parameter]
+    sub: [(f32, f32); H],
+    /// Targets with an interval, per slot and step (bound for pruning).
+    cnt: [[u16; H]; SLOTS],
+    bins: [i32; BINS + 1],
+    lp: Lp<H, H>,
+    /// The current plan (parameters on `plan_mtr`), steps 1..plan_len.
+    plan_x: [f32; H],
+    pub(crate) plan_pts: [[f32; 2]; H],
+    pub(crate) plan_len: usize,
+    plan_mtr: u32,
+    plan_dir: Direction,
+    chain_out: [f64; H],
+    chain_iv: [(f64, f64); H],
+    neigh: [Neighbour; MAX_NEIGHBOURS],
+    n_neigh: usize,
+    neigh_of: u32,
+    router: Router,
+    // group memory for ghosts when nothing is visible
+    last_anchor: Option<[f32; 2]>,
+    last_vel: [f32; 2],
+    last_spread: f32,
+    /// Foot parameter and unit tangent of the group's centroid on the current path.
+    group_foot: f32,
+    group_tau: [f32; 2],
+    /// Per slot: the path linearised at the group's foot (for range clipping
+    /// and the stand-off).
+    lin: [Lin; SLOTS],
+    /// Per step: the predicted group's centroid and covariance (stand-off).
+    grp: [Group; H],
+    /// `tan(α/2)` for the stand-off, 0 when it is off or α ≥ π (from `cfg`).
+    tan_half: f32,
+}
+
+impl<'m, const H: usize> State<'m, H> {
+    /// A planner state for `map` with the camera at `start`. Non-finite
+    /// numbers in the configuration are replaced by the defaults.
+    pub(crate) fn new(map: MtrMap<'m>, cfg: PlannerConfig, start: CameraPose) -> Self {
+        let d = PlannerConfig::default();
+        let mut cfg = cfg;
+        let pos_or = |v: f32, dv: f32| if v.is_finite() && v > 0.0 { v } else { dv };
+        cfg.dt = pos_or(cfg.dt, d.dt);
+        cfg.camera_speed = pos_or(cfg.camera_speed, d.camera_speed);
+        cfg.target_speed = if cfg.target_speed.is_finite() && cfg.target_speed >= 0.0 {
+            cfg.target_speed
+        } else {
+            d.target_speed
+        };
+        if !(cfg.view.angle > 0.0) {
+            cfg.view.angle = d.view.angle;
+        }
+        if !(cfg.view.r_near >= 0.0) {
+            cfg.view.r_near = 0.0;
+        }
+        if !(cfg.view.r_far >= cfg.view.r_near) {
+            cfg.view.r_far = cfg.view.r_near.max(d.view.r_far);
+        }
+        let h = (cfg.horizon as usize).clamp(1, H.max(1)).min(H);
+        let half = 0.5 * cfg.view.angle;
+        let tan_half = if !cfg.standoff || half >= core::f32::consts::FRAC_PI_2 {
+            0.0
+        } else {
+            libm::tanf(half)
+        };
+        let mut pose = start;
+        if !(pose.pos[0].is_finite() && pose.pos[1].is_finite()) {
+            pose.pos = map.origin();
+        }
+        if !pose.heading.is_finite() {
+            pose.heading = 0.0;
+        }
+        State {
+            map,
+            cfg,
+            h,
+            pose,
+            mode: Mode::Approach(None),
+            n: 0,
+            n_vis: 0,
+            slot_mtr: [u32::MAX; SLOTS],
+            n_slots: 0,
+            sub: [(1.0, 0.0); H],
+            cnt: [[0; H]; SLOTS],
+            bins: [0; BINS + 1],
+            lp: Lp::new(),
+            plan_x: [0.0; H],
+            plan_pts: [[0.0; 2]; H],
+            plan_len: 0,
+            plan_mtr: u32::MAX,
+            plan_dir: Direction::Forward,
+            chain_out: [0.0; H],
+            chain_iv: [(0.0, 0.0); H],
+            neigh: [Neighbour::default(); MAX_NEIGHBOURS],
+            n_neigh: 0,
+            neigh_of: u32::MAX,
+            router: Router::new(),
+            last_anchor: None,
+            last_vel: [0.0; 2],
+            last_spread: 0.0,
+            group_foot: 0.0,
+            group_tau: [1.0, 0.0],
+            lin: [LIN0; SLOTS],
+            grp: [GROUP0; H],
+            tan_half,
+        }
+    }
+
+    /// The MTR whose path the camera is on; `None` while off path.
+    pub(crate) fn current_mtr(&self) -> Option<u32> {
+        match self.mode {
+            Mode::OnPath { mtr, .. } => Some(mtr),
+            Mode::Approach(_) => None,
+        }
+    }
+
+    /// The current plan: camera positions for this step onward.
+    pub(crate) fn plan(&self) -> &[[f32; 2]] {
+        self.plan_pts.get(..self.plan_len).unwrap_or(&[])
+    }
+}
+
+/// One step's view of the planner: the state and the tables together.
+pub(crate) struct Core<'s, 'm, 'b, const H: usize> {
+    pub(crate) map: MtrMap<'m>,
+    pub(crate) st: &'s mut State<'m, H>,
+    pub(crate) w: Work<'b>,
+}
+
+impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
+    /// The state and the tables of one planner.
+    pub(crate) fn new(st: &'s mut State<'m, H>, w: Work<'b>) -> Self {
+        Core { map: st.map, st, w }
+    }
+
+    fn current_mtr(&self) -> Option<u32> {
+        self.st.current_mtr()
+    }
+
+    fn reach(&self, mtr: u32) -> f32 {
+        if self.st.cfg.unlimited_speed {
+            return 2.0;
+        }
+        let len = self.map.path_length(mtr);
+        if len > 0.0 {
+            self.st.cfg.camera_speed * self.st.cfg.dt / len
+        } else {
+            2.0
+        }
+    }
+
+    /// One frame: what the camera sees now → where it goes and looks.
+    pub(crate) fn step(&mut self, seen: &[TargetObs], group_size: u32) -> StepOutput {
+        let mut status = Status::OK;
+        if H == 0 {
+            // No room for even one planned step: hold still, say so.
+            status.insert(Status::CAPACITY_EXCEEDED);
+            return StepOutput {
+                pose: self.st.pose,
+                status,
+                targets: 0,
+                ghosts: 0,
+                score: 0,
+                plan_len: 0,
+            };
+        }
+        self.gather_targets(seen, group_size, &mut status);
+        self.predict();
+        if self.st.n == 0 {
+            status.insert(Status::NO_TARGETS);
+        }
+        let mut score = 0;
+        match self.st.mode {
+            Mode::Approach(goal) => self.approach(goal, &mut status),
+            Mode::OnPath { mtr, x } => score = self.follow(mtr, x, &mut status),
+        }
+        if self.current_mtr().is_none() {
+            status.insert(Status::OFF_PATH);
+        }
+        self.st.pose.heading = self.choose_heading();
+        StepOutput {
+            pose: self.st.pose,
+            status,
+            targets: self.st.n as u32,
+            ghosts: (self.st.n - self.st.n_vis) as u32,
+            score,
+            plan_len: self.st.plan_len as u32,
+        }
+    }
+
+    // ---------------------------------------------------------------- targets
+
+    // Untrusted input lands here: indexing is checked by construction.
+    #[deny(clippy::indexing_slicing)]
+    fn gather_targets(&mut self, seen: &[TargetObs], group_size: u32, status: &mut Status) {
+        let vmax = self.st.cfg.target_speed;
+        let mut n = 0;
+        let (mut cx, mut cy, mut vx, mut vy) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+        for o in seen {
+            let ok =
+                o.pos[0].is_finite() && o.pos[1].is_finite() && self.map.cell_at(o.pos).is_some();
+            if !ok {
+                status.insert(Status::INVALID_INPUT);
+                continue;
+            }
+            // `None` exactly when all N slots are taken.
+            let (Some(pd), Some(vd)) = (self.w.pos.get_mut(n), self.w.vel.get_mut(n)) else {
+                status.insert(Status::CAPACITY_EXCEEDED);
+                break;
+            };
+            let v = clip_speed(o.vel, vmax);
+            *pd = o.pos;
+            *vd = v;
+            cx += o.pos[0];
+            cy += o.pos[1];
+            vx += v[0];
+            vy += v[1];
+            n += 1;
+        }
+        self.st.n_vis = n;
+        let dt = self.st.cfg.dt;
+        let anchor = if n > 0 {
+            let k = n as f32;
+            let c = [cx / k, cy / k];
+            let mut best = 0;
+            let mut bd = f32::INFINITY;
+            let mut spread = 0.0f32;
+            for (i, p) in self.w.pos.iter().take(n).enumerate() {
+                let d2 = (p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1]);
+                spread = spread.max(d2);
+                if d2 < bd {
+                    bd = d2;
+                    best = i;
+                }
+            }
+            self.st.last_vel = [vx / k, vy / k];
+            self.st.last_spread = libm::sqrtf(spread);
+            let a = self.w.pos.get(best).copied().unwrap_or(c);
+            self.st.last_anchor = Some(a);
+            Some(a)
+        } else if let Some(a) = self.st.last_anchor {
+            // Dead reckoning of the lost group.
+            let (p, v) = advance(&self.map, a, self.st.last_vel, dt);
+            self.st.last_anchor = Some(p);
+            self.st.last_vel = v;
+            Some(p)
+        } else {
+            None
+        };
+        self.st.n = n;
+        let missing = (group_size as usize).saturating_sub(n);
+        if self.st.cfg.ghosts
+            && missing > 0
+            && let Some(a) = anchor
+        {
+            {
+                let room = self.w.cap.saturating_sub(n);
+                if missing > room {
+                    status.insert(Status::CAPACITY_EXCEEDED);
+                }
+                let want = missing.min(room);
+                let r = ghost_radius(&self.map, self.st.last_spread);
+                let (vis, rest) = self.w.pos.split_at_mut(n.min(self.w.cap));
+                let slots = rest.get_mut(..want).unwrap_or(&mut []);
+                let placed = place_ghosts(
+                    &self.map,
+                    &self.st.pose,
+                    &self.st.cfg.view,
+                    a,
+                    vis,
+                    r,
+                    slots,
+                );
+                for v in self.w.vel.iter_mut().skip(n).take(placed) {
+                    *v = self.st.last_vel;
+                }
+                self.st.n = n + placed;
+                if placed > 0 {
+                    status.insert(Status::GHOSTS_USED);
+                }
+            }
+        }
+    }
+
+    #[deny(clippy::indexing_slicing)]
+    fn predict(&mut self) {
+        let dt = self.st.cfg.dt;
+        let targets = self.w.pos.iter().zip(self.w.vel.iter());
+        let out = self
+            .w
+            .cells
+            .chunks_exact_mut(self.w.hs)
+            .zip(self.w.next_pos.iter_mut());
+        for ((&p0, &v0), (cells, next)) in targets.zip(out).take(self.st.n) {
+            let (mut p, mut v) = (p0, v0);
+            for (i, cell) in cells.iter_mut().take(self.st.h).enumerate() {
+                let (np, nv) = advance(&self.map, p, v, dt);
+                p = np;
+                v = nv;
+                *cell = self.map.cell_at(p).unwrap_or(u32::MAX);
+                if i == 0 {
+                    *next = p;
+                }
+            }
+        }
+    }
+
+    // ------------------------------------------------------------ off path
+
+    fn best_mtr_for_targets(&self) -> Option<(u32, f32)> {
+        // Votes over the targets' current cells, in a small fixed table.
+        let mut votes = [(u32::MAX, 0u32, 0.0f32); 32];
+        let mut nv = 0;
+        for k in 0..self.st.n {
+            let Some(c) = self.map.cell_at(self.w.pos[k]) else {
+                continue;
+            };
+            for e in self.map.entries(c) {
+                if let Some(v) = votes[..nv].iter_mut().find(|v| v.0 == e.mtr) {
+                    v.1 += 1;
+                    v.2 += 0.5 * (e.s + e.t);
+                } else if nv < votes.len() {
+                    votes[nv] = (e.mtr, 1, 0.5 * (e.s + e.t));
+                    nv += 1;
+                }
+            }
+        }
+        let mut best: Option<(u32, u32, f32)> = None;
+        for v in &votes[..nv] {
+            if best.is_none_or(|b| v.1 > b.1 || (v.1 == b.1 && v.0 < b.0)) {
+                best = Some(*v);
+            }
+        }
+        best.map(|(m, c, sum)| (m, sum / c as f32))
+    }
+
+    fn nearest_path(&self) -> Option<(u32, f32)> {
+        let mut best: Option<(u32, f32, f32)> = None;
+        for m in 0..self.map.mtr_count() {
+            let s = self.map.path_param(m, self.st.pose.pos);
+            let p = self.map.path_point(m, s);
+            let d2 = sq(p[0] - self.st.pose.pos[0]) + sq(p[1] - self.st.pose.pos[1]);
+            if d2.is_finite() && best.is_none_or(|b| d2 < b.2) {
+                best = Some((m, s, d2));
+            }
+        }
+        best.map(|(m, s, _)| (m, s))
+    }
+
+    fn approach(&mut self, goal: Option<(u32, f32)>, status: &mut Status) {
+        let goal = match goal {
+            Some(g) => Some(g),
+            None => {
+                let g = self
+                    .best_mtr_for_targets()
+                    .map(|(m, _)| (m, self.map.path_param(m, self.st.pose.pos)))
+                    .or_else(|| self.nearest_path());
+                self.st.mode = Mode::Approach(g);
+                g
+            }
+        };
+        self.st.plan_len = 0;
+        let Some((m, s)) = goal else {
+            return;
+        };
+        let gp = self.map.path_point(m, s);
+        if !(gp[0].is_finite() && gp[1].is_finite()) {
+            self.st.mode = Mode::Approach(None);
+            return;
+        }
+        let step = self.st.cfg.camera_speed * self.st.cfg.dt;
+        let p = self.st.pose.pos;
+        let dist = libm::sqrtf(sq(gp[0] - p[0]) + sq(gp[1] - p[1]));
+        if self.st.cfg.unlimited_speed || (dist <= step && self.map.line_of_sight(p, gp)) {
+            self.st.pose.pos = gp;
+            self.st.mode = Mode::OnPath { mtr: m, x: s };
+            status.insert(Status::SWITCHED_MTR);
+            return;
+        }
+        let Some(wp) = self.st.router.next_waypoint(&self.map, p, gp) else {
+            return;
+        };
+        self.st.pose.pos = move_toward(p, wp, step);
+        self.st.plan_pts[0] = self.st.pose.pos;
+        self.st.plan_len = 1;
+    }
+
+    // ------------------------------------------------------------ on path
+
+    fn refresh_neighbours(&mut self, mtr: u32) {
+        if self.st.neigh_of == mtr {
+            return;
+        }
+        self.st.neigh_of = mtr;
+        self.st.n_neigh = 0;
+        let len_a = self.map.path_length(mtr);
+        for m2 in self.map.overlapping(mtr) {
+            if self.st.n_neigh == MAX_NEIGHBOURS {
+                break;
+            }
+            let len_b = self.map.path_length(m2);
+            let mut best = (f32::INFINITY, 0.0f32, 0.0f32);
+            for (va, ca) in self
+                .map
+                .path_vertices(mtr)
+                .zip(self.map.path_cum_lengths(mtr))
+            {
+                for (vb, cb) in self
+                    .map
+                    .path_vertices(m2)
+                    .zip(self.map.path_cum_lengths(m2))
+                {
+                    let d2 = sq(va[0] - vb[0]) + sq(va[1] - vb[1]);
+                    if d2 < best.0 {
+                        best = (d2, ca, cb);
+                    }
+                }
+            }
+            if best.0.is_finite() && len_a > 0.0 && len_b > 0.0 {
+                self.st.neigh[self.st.n_neigh] = Neighbour {
+                    mtr: m2,
+                    a: (best.1 / len_a).clamp(0.0, 1.0),
+                    b: (best.2 / len_b).clamp(0.0, 1.0),
+                    gap: libm::sqrtf(best.0),
+                };
+                self.st.n_neigh += 1;
+            }
+        }
+    }
+
+    /// Pick the slots: the current MTR, then the neighbours most entered by
+    /// the predicted targets at steps h/2 and h.
+    fn choose_slots(&mut self, mtr: u32) {
+        self.st.slot_mtr[0] = mtr;
+        self.st.n_slots = 1;
+        let mut score = [0u32; MAX_NEIGHBOURS];
+        let probe = [self.st.h / 2, self.st.h - 1];
+        for k in 0..self.st.n {
+            for &i in &probe {
+                for e in self.map.entries(self.w.cell(k, i)) {
+                    if let Some(j) = self.st.neigh[..self.st.n_neigh]
+                        .iter()
+                        .position(|nb| nb.mtr == e.mtr)
+                    {
+                        score[j] += 1;
+                    }
+                }
+            }
+        }
+        for _ in 1..SLOTS {
+            let mut best: Option<usize> = None;
+            for j in 0..self.st.n_neigh {
+                if score[j] > 0 && best.is_none_or(|b| score[j] > score[b]) {
+                    best = Some(j);
+                }
+            }
+            let Some(b) = best else { break };
+            score[b] = 0;
+            self.st.slot_mtr[self.st.n_slots] = self.st.neigh[b].mtr;
+            self.st.n_slots += 1;
+        }
+    }
+
+    /// The n·h lookups: intervals of every target at every step per slot.
+    ///
+    /// Range clipping: an MTR interval only says "in line of sight"; in an
+    /// open room it is the whole path, although most of it is beyond
+    /// `r_far`. So each interval is clipped to the path parameters within
+    /// range of the target, estimated by linearising the path at the foot
+    /// of the group's centroid (one `path_param` per slot and frame): with
+    /// `P` the foot point, `τ` the unit tangent there, a target at `q` has
+    /// foot `f ≈ f_P + (q − P)·τ / |π|` and perpendicular distance
+    /// `e = |(q − P) × τ|`, and the clip is `f ± 0.9·√(r_far² − e²) / |π|`.
+    /// If the clip empties the interval (a bad linearisation on a bent
+    /// path) the unclipped interval is kept. O(1) per entry.
+    fn lookup_intervals(&mut self) {
+        let (n, h, ns) = (self.st.n, self.st.h, self.st.n_slots);
+        if self.st.cfg.standoff {
+            self.group_stats();
+        }
+        let mut c0 = [0.0f32; 2];
+        for k in 0..n {
+            c0[0] += self.w.pos[k][0] / n as f32;
+            c0[1] += self.w.pos[k][1] / n as f32;
+        }
+        let rf = self.st.cfg.view.r_far;
+        for c in 0..ns {
+            let m = self.st.slot_mtr[c];
+            let len = self.map.path_length(m);
+            let f = self.map.path_param(m, c0);
+            let p = self.map.path_point(m, f);
+            let eps = if len > 0.0 {
+                (self.map.cell_size() / len).min(0.5)
+            } else {
+                0.5
+            };
+            let a = self.map.path_point(m, f - eps);
+            let b = self.map.path_point(m, f + eps);
+            let (tx, ty) = (b[0] - a[0], b[1] - a[1]);
+            let tl = libm::sqrtf(tx * tx + ty * ty);
+            let tau = if tl > 0.0 {
+                [tx / tl, ty / tl]
+            } else {
+                [1.0, 0.0]
+            };
+            self.st.lin[c] = Lin {
+                f,
+                p,
+                tau,
+                len: if len > 0.0 { len } else { 1.0 },
+            };
+            self.st.cnt[c][..h].fill(0);
+        }
+        for i in 0..h {
+            self.w.iv0_row_mut(i, n).fill(EMPTY);
+        }
+        self.st.group_foot = self.st.lin[0].f;
+        self.st.group_tau = self.st.lin[0].tau;
+        for k in 0..n {
+            for i in 0..h {
+                let cell = self.w.cell(k, i);
+                let mut q = [f32::NAN; 2];
+                let mut seen = [false; SLOTS];
+                for e in self.map.entries(cell) {
+                    for c in 0..ns {
+                        if self.st.slot_mtr[c] == e.mtr {
+                            if c == 0 {
+                                if q[0].is_nan() {
+                                    q = self.map.cell_center(cell);
+                                }
+                                let v = self.st.lin[0].clip(q, e.s, e.t, rf);
+                                let slot = &mut self.w.iv0[i * self.w.cap + k];
+                                if slot[0] > slot[1] {
+                                    self.st.cnt[c][i] += 1;
+                                }
+                                *slot = v;
+                            } else if !seen[c] {
+                                // One count per target, as for slot 0.
+                                self.st.cnt[c][i] += 1;
+                                seen[c] = true;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Centroid and covariance of the predicted targets (visible and
+    /// ghosts) at every step, from their predicted cells' centres.
+    fn group_stats(&mut self) {
+        for i in 0..self.st.h {
+            let (mut sx, mut sy, mut m) = (0.0f32, 0.0f32, 0u32);
+            for k in 0..self.st.n {
+                let cell = self.w.cell(k, i);
+                if cell != u32::MAX {
+                    let q = self.map.cell_center(cell);
+                    sx += q[0];
+                    sy += q[1];
+                    m += 1;
+                }
+            }
+            let mut g = GROUP0;
+            if m > 0 {
+                let c = [sx / m as f32, sy / m as f32];
+                let (mut xx, mut xy, mut yy) = (0.0f32, 0.0f32, 0.0f32);
+                for k in 0..self.st.n {
+                    let cell = self.w.cell(k, i);
+                    if cell != u32::MAX {
+                        let q = self.map.cell_center(cell);
+                        let (dx, dy) = (q[0] - c[0], q[1] - c[1]);
+                        xx += dx * dx;
+                        xy += dx * dy;
+                        yy += dy * dy;
+                    }
+                }
+                let k = m as f32;
+                // The cell centres quantise positions; add a cell's variance.
+                let cs2 = self.map.cell_size() * self.map.cell_size() / 12.0;
+                g = Group {
+                    c,
+                    cov: [xx / k + cs2, xy / k, yy / k + cs2],
+                    n: m,
+                };
+            }
+            self.st.grp[i] = g;
+        }
+    }
+
+    /// The stand-off weight for slot `c` at step `i`.
+    fn standoff(&self, c: usize, i: usize) -> Standoff {
+        Standoff {
+            lin: self.st.lin[c],
+            grp: self.st.grp[i],
+            tan_half: self.st.tan_half,
+        }
+    }
+
+    /// Greedy sub-interval choice for slot `c` over steps `from..h`,
+    /// starting from the reachable range `r0`. Writes `sub[c][from..k]` and
+    /// returns `(k, score)` (k = end of the feasible prefix).
+    fn greedy(&mut self, c: usize, from: usize, r0: (f32, f32), d: f32) -> (usize, u32) {
+        let mut r = r0;
+        let mut score = 0;
+        let n = self.st.n;
+        // Only slot 0's sub-intervals are kept (the plan); a switch slot's
+        // greedy is only scored.
+        for i in from..self.st.h {
+            let win = ((r.0 - d).max(0.0), (r.1 + d).min(1.0));
+            let prev = 0.5 * (r.0 + r.1);
+            let so = self.standoff(c, i);
+            let iv: &[[f32; 2]] = if c == 0 {
+                self.w.iv0_row(i, n)
+            } else {
+                self.fill_slot_step(c, i);
+                self.w.ivs.get(..n).unwrap_or(&[])
+            };
+            match best_subinterval(iv, win, prev, so, &mut self.st.bins) {
+                Some((lo, hi, cnt, sub)) => {
+                    if c == 0 {
+                        self.st.sub[i] = sub;
+                    }
+                    r = (lo, hi);
+                    score += cnt;
+                }
+                None => return (i, score),
+            }
+        }
+        (self.st.h, score)
+    }
+
+    /// Targets at step `i` of slot 0 whose interval contains `x`.
+    fn count_at(&self, i: usize, x: f32) -> u32 {
+        self.w
+            .iv0
+            .get(i * self.w.cap..i * self.w.cap + self.st.n)
+            .unwrap_or(&[])
+            .iter()
+            .filter(|iv| iv[0] <= x && x <= iv[1])
+            .count() as u32
+    }
+
+    /// The intervals of every target at step `i` in slot `c` (≥ 1), into
+    /// `ivs`: the same lookups and range clipping as the pass in
+    /// [`Core::lookup_intervals`], redone on demand so only slot 0's table
+    /// is kept (a switch slot is looked at only when its bound can beat
+    /// staying).
+    fn fill_slot_step(&mut self, c: usize, i: usize) {
+        let m = self.st.slot_mtr[c];
+        let lin = self.st.lin[c];
+        let rf = self.st.cfg.view.r_far;
+        for k in 0..self.st.n {
+            let cell = self.w.cell(k, i);
+            let mut v = EMPTY;
+            let mut q = [f32::NAN; 2];
+            for e in self.map.entries(cell) {
+                if e.mtr == m {
+                    if q[0].is_nan() {
+                        q = self.map.cell_center(cell);
+                    }
+                    v = lin.clip(q, e.s, e.t, rf);
+                }
+            }
+            self.w.ivs[k] = v;
+        }
+    }
+
+    fn follow(&mut self, mtr: u32, x0: f32, status: &mut Status) -> u32 {
+        self.refresh_neighbours(mtr);
+        self.choose_slots(mtr);
+        self.lookup_intervals();
+        let d = self.reach(mtr);
+        // Stay plan (slot 0).
+        let (k0, score0) = self.greedy(0, 0, (x0, x0), d);
+        // Switch plans.
+        let mut best_switch: Option<(usize, u32, Neighbour)> = None;
+        for c in 1..self.st.n_slots {
+            let Some(nb) = self.st.neigh[..self.st.n_neigh]
+                .iter()
+                .copied()
+                .find(|nb| nb.mtr == self.st.slot_mtr[c])
+            else {
+                continue;
+            };
+            let travel = (nb.a - x0).abs();
+            let steps_f = if self.st.cfg.unlimited_speed {
+                0.0
+            } else {
+                travel / d.max(1e-9) + nb.gap / (self.st.cfg.camera_speed * self.st.cfg.dt)
+            };
+            let arrive = if steps_f.is_finite() {
+                libm::ceilf(steps_f).min(self.st.h as f32) as usize
+            } else {
+                self.st.h
+            };
+            // Bound: a switch plan sees at most every target with an
+            // interval, per step; skip it when that cannot beat staying.
+            let ub: u32 = self.st.cnt[0][..arrive]
+                .iter()
+                .chain(&self.st.cnt[c][arrive..self.st.h])
+                .map(|&v| u32::from(v))
+                .sum();
+            if ub <= score0 + 1 {
+                continue;
+            }
+            let mut score = 0;
+            let dir = if nb.a >= x0 { 1.0 } else { -1.0 };
+            for i in 0..arrive.min(self.st.h) {
+                let xi = x0 + dir * (d * (i + 1) as f32).min(travel);
+                // Weighted like the greedy's counts (regression: unweighted
+                // travel counts made every switch beat a stand-off stay plan,
+                // and the camera shuttled between two meeting points).
+                let w = self.standoff(0, i).weight(xi);
+                score += libm::roundf(self.count_at(i, xi) as f32 * w) as u32;
+            }
+            if arrive < self.st.h {
+                let (_, s) = self.greedy(c, arrive, (nb.b, nb.b), self.reach(nb.mtr));
+                score += s;
+            }
+            if score > score0 + 1 && best_switch.is_none_or(|b| score > b.1) {
+                best_switch = Some((c, score, nb));
+            }
+        }
+        if let Some((_, score, nb)) = best_switch {
+            self.st.plan_len = 0;
+            let travel = (nb.a - x0).abs();
+            if travel <= d {
+                let step =
+                    self.st.cfg.camera_speed * self.st.cfg.dt - travel * self.map.path_length(mtr);
+                if self.st.cfg.unlimited_speed || nb.gap <= step {
+                    self.st.mode = Mode::OnPath {
+                        mtr: nb.mtr,
+                        x: nb.b,
+                    };
+                    self.st.pose.pos = self.map.path_point(nb.mtr, nb.b);
+                } else {
+                    // Cross the gap off path.
+                    self.st.pose.pos = self.map.path_point(mtr, nb.a);
+                    self.st.mode = Mode::Approach(Some((nb.mtr, nb.b)));
+                }
+                status.insert(Status::SWITCHED_MTR);
+            } else {
+                let x = x0 + if nb.a >= x0 { d } else { -d };
+                self.st.mode = Mode::OnPath { mtr, x };
+                self.st.pose.pos = self.map.path_point(mtr, x);
+            }
+            self.st.plan_pts[0] = self.st.pose.pos;
+            self.st.plan_len = 1;
+            return score;
+        }
+        if k0 == 0 {
+            // Nothing reachable can be seen next step.
+            self.st.plan_len = 0;
+            if self.st.n > 0 && score0 == 0 {
+                if let Some((g, s)) = self.best_mtr_for_targets() {
+                    let known = (0..self.st.n_slots).any(|c| self.st.slot_mtr[c] == g);
+                    if !known {
+                        // Lost: the group is seen from an MTR we are not near.
+                        self.st.mode = Mode::Approach(Some((g, s)));
+                        self.approach(Some((g, s)), status);
+                        return 0;
+                    }
+                }
+                // Move toward the best sub-interval of step 1 anywhere on the path.
+                if let Some((lo, hi, _, _)) = best_subinterval(
+                    self.w.iv0_row(0, self.st.n),
+                    (0.0, 1.0),
+                    x0,
+                    self.standoff(0, 0),
+                    &mut self.st.bins,
+                ) {
+                    let goal = 0.5 * (lo + hi);
+                    let x = x0 + (goal - x0).clamp(-d, d);
+                    self.st.mode = Mode::OnPath { mtr, x };
+                    self.st.pose.pos = self.map.path_point(mtr, x);
+                }
+            }
+            status.insert(Status::HORIZON_REDUCED);
+            return 0;
+        }
+        if k0 < self.st.h {
+            status.insert(Status::HORIZON_REDUCED);
+        }
+        // Direction: the group's mean velocity along the path's tangent at
+        // its foot; when that is small (standing group), toward the last
+        // chosen sub-interval; a flip needs a clear signal (hysteresis).
+        let mut gv = [0.0f32; 2];
+        for k in 0..self.st.n {
+            gv[0] += self.w.vel[k][0] / self.st.n as f32;
+            gv[1] += self.w.vel[k][1] / self.st.n as f32;
+        }
+        let along = gv[0] * self.st.group_tau[0] + gv[1] * self.st.group_tau[1];
+        let last = self.st.sub[k0 - 1];
+        let toward = 0.5 * (last.0 + last.1) - x0;
+        let thresh = 0.1 * self.st.cfg.target_speed;
+        let dir = if along > thresh {
+            Direction::Forward
+        } else if along < -thresh {
+            Direction::Backward
+        } else if self.st.plan_mtr == mtr && toward.abs() < 2.0 * d {
+            self.st.plan_dir
+        } else if toward >= 0.0 {
+            Direction::Forward
+        } else {
+            Direction::Backward
+        };
+        self.keep_margin(x0, k0, d, dir);
+        if !self.lazy_ok(mtr, x0, k0, d, dir) {
+            self.solve(mtr, x0, k0, d, dir, status);
+            status.insert(Status::REPLANNED);
+        }
+        // Take step 1.
+        let x1 = self.st.plan_x[0];
+        self.st.mode = Mode::OnPath { mtr, x: x1 };
+        self.st.pose.pos = self.st.plan_pts[0];
+        score0
+    }
+
+    /// Margin: the objective pushes the camera to the leading end of each
+    /// sub-interval, right where visibility ends; a target that deviates a
+    /// little from its prediction is then lost. So each sub-interval's
+    /// leading quarter is cut off (Forward: `[s, s + 0.75(t − s)]`), when the
+    /// chain stays feasible with the cut (checked exactly by the O(h) pass);
+    /// otherwise the full sub-intervals are kept.
+    fn keep_margin(&mut self, x0: f32, k: usize, d: f32, dir: Direction) {
+        for i in 0..k {
+            let (s, t) = self.st.sub[i];
+            let cut = 0.25 * (t - s);
+            let (a, b) = if dir == Direction::Forward {
+                (s, t - cut)
+            } else {
+                (s + cut, t)
+            };
+            self.st.chain_iv[i] = (a as f64, b as f64);
+        }
+        let ok = solve_chain(
+            x0 as f64,
+            &self.st.chain_iv[..k],
+            d as f64,
+            dir,
+            &mut self.st.chain_out[..k],
+        ) == k;
+        if ok {
+            for i in 0..k {
+                let (a, b) = self.st.chain_iv[i];
+                self.st.sub[i] = (a as f32, b as f32);
+            }
+        }
+    }
+
+    /// Keep the previous plan if, shifted by one step and extended by one,
+    /// it satisfies every constraint of the new problem. On success the
+    /// shifted plan is in place.
+    fn lazy_ok(&mut self, mtr: u32, x0: f32, k: usize, d: f32, dir: Direction) -> bool {
+        if self.st.plan_mtr != mtr
+            || self.st.plan_dir != dir
+            || self.st.plan_len < 2
+            || self.st.plan_len < k
+        {
+            return false;
+        }
+        let old = self.st.plan_len - 1; // steps left after shifting
+        let tol = 1e-6;
+        let mut prev = x0;
+        for i in 0..k {
+            let x = if i < old {
+                self.st.plan_x[i + 1]
+            } else {
+                let (s, t) = self.st.sub[i];
+                let lo = s.max(prev - d);
+                let hi = t.min(prev + d);
+                if lo > hi + tol {
+                    return false;
+                }
+                if dir == Direction::Forward { hi } else { lo }
+            };
+            let (s, t) = self.st.sub[i];
+            if x < s - tol || x > t + tol || (x - prev).abs() > d + tol {
+                return false;
+            }
+            prev = x;
+        }
+        // Commit the shift.
+        let mut prev = x0;
+        for i in 0..k {
+            let x = if i < old {
+                self.st.plan_x[i + 1]
+            } else {
+                let (s, t) = self.st.sub[i];
+                if dir == Direction::Forward {
+                    t.min(prev + d)
+                } else {
+                    s.max(prev - d)
+                }
+            };
+            self.st.plan_x[i] = x;
+            prev = x;
+        }
+        self.st.plan_len = k;
+        for i in 0..k {
+            self.st.plan_pts[i] = self.map.path_point(mtr, self.st.plan_x[i]);
+        }
+        true
+    }
+
+    fn solve(&mut self, mtr: u32, x0: f32, k: usize, d: f32, dir: Direction, status: &mut Status) {
+        let (x0, d) = (x0 as f64, d as f64);
+        let sign = if dir == Direction::Forward { -1.0 } else { 1.0 };
+        let mut kk = k;
+        let mut solved = false;
+        while kk > 0 {
+            self.st.lp.reset(kk - 1, kk);
+            for i in 0..kk {
+                let (s, t) = self.st.sub[i];
+                let (mut lo, mut hi) = (s as f64, t as f64);
+                if i == 0 {
+                    lo = lo.max(x0 - d);
+                    hi = hi.min(x0 + d);
+                }
+                self.st.lp.set_var(i, sign, lo, hi.max(lo));
+            }
+            for r in 0..kk - 1 {
+                self.st.lp.set_row(r, -d, d);
+                self.st.lp.set_coef(r, r, -1.0);
+                self.st.lp.set_coef(r, r + 1, 1.0);
+            }
+            if self.st.lp.solve() == LpStatus::Optimal {
+                solved = true;
+                break;
+            }
+            kk -= 1;
+        }
+        if solved {
+            for i in 0..kk {
+                self.st.plan_x[i] = self.st.lp.x()[i] as f32;
+            }
+        } else {
+            status.insert(Status::LP_FALLBACK);
+            for i in 0..k {
+                let (s, t) = self.st.sub[i];
+                self.st.chain_iv[i] = (s as f64, t as f64);
+            }
+            kk = solve_chain(
+                x0,
+                &self.st.chain_iv[..k],
+                d,
+                dir,
+                &mut self.st.chain_out[..k],
+            )
+            .max(1);
+            for i in 0..kk {
+                self.st.plan_x[i] = if i < k {
+                    self.st.chain_out[i] as f32
+                } else {
+                    x0 as f32
+                };
+            }
+            if k == 0 {
+                self.st.plan_x[0] = x0 as f32;
+            }
+        }
+        if kk < k {
+            status.insert(Status::HORIZON_REDUCED);
+        }
+        self.st.plan_len = kk;
+        self.st.plan_mtr = mtr;
+        self.st.plan_dir = dir;
+        for i in 0..kk {
+            self.st.plan_pts[i] = self.map.path_point(mtr, self.st.plan_x[i]);
+        }
+    }
+
+    // ------------------------------------------------------------ heading
+
+    #[deny(clippy::indexing_slicing)]
+    fn choose_heading(&mut self) -> f32 {
+        let prev = self.st.pose.heading;
+        let view = self.st.cfg.view;
+        let p = self.st.pose.pos;
+        let mut m = 0;
+        let (mut sx, mut sy) = (0.0f32, 0.0f32);
+        for q in self.w.next_pos.iter().take(self.st.n) {
+            let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+            sx += dx;
+            sy += dy;
+            let r2 = dx * dx + dy * dy;
+            if r2 >= view.r_near * view.r_near
+                && r2 <= view.r_far * view.r_far
+                && r2 > 0.0
+                && let Some(slot) = self.w.angles.get_mut(m)
+            {
+                *slot = libm::atan2f(dy, dx);
+                m += 1;
+            }
+        }
+        if m == 0 {
+            if self.st.n > 0 && (sx != 0.0 || sy != 0.0) {
+                return libm::atan2f(sy, sx);
+            }
+            return prev;
+        }
+        if view.angle >= TAU {
+            return libm::atan2f(sy, sx);
+        }
+        let a = self.w.angles.get_mut(..m).unwrap_or(&mut []);
+        a.sort_unstable_by(f32::total_cmp);
+        let a: &[f32] = a;
+        let m = a.len();
+        let ai = |j: usize| a.get(j).copied().unwrap_or(0.0);
+        // Window [a_i, a_i + α] over the circle (indices wrap, +2π).
+        let at = |j: usize| if j < m { ai(j) } else { ai(j - m) + TAU };
+        let mut best = (0usize, 0usize, f32::INFINITY);
+        let mut j = 0;
+        for i in 0..m {
+            if j < i {
+                j = i;
+            }
+            while j + 1 < i + m && at(j + 1) - ai(i) <= view.angle {
+                j += 1;
+            }
+            let count = j - i + 1;
+            let centre = 0.5 * (ai(i) + at(j));
+            let off = wrap_angle(centre - prev).abs();
+            if count > best.1 || (count == best.1 && off < best.2) {
+                best = (i, count, off);
+            }
+        }
+        let (i, count, _) = best;
+        let jj = (i + count).saturating_sub(1);
+        wrap_angle(0.5 * (ai(i) + at(jj)))
+    }
+}
+
+fn move_toward(p: [f32; 2], q: [f32; 2], step: f32) -> [f32; 2] {
+    let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+    let d = libm::sqrtf(dx * dx + dy * dy);
+    if !(d > step) {
+        return q;
+    }
+    let k = step / d;
+    [p[0] + dx * k, p[1] + dy * k]
+}
+
+fn sq(v: f32) -> f32 {
+    v * v
+}

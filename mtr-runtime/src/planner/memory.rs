@@ -1,0 +1,258 @@
+//! Where the planner's per-target tables live.
+//!
+//! The planner's state splits in two. What grows with the horizon only
+//! (plan, sub-intervals, the LP, the route search) is inline in the
+//! planner value. What grows with the number of targets — positions,
+//! velocities, predicted cells, the interval table — is a [`Work`]: a set
+//! of slices that either borrow fixed arrays inside a [`crate::Planner`]
+//! (capacities `N`, `H` as const generics: [`Store`]) or are carved out of
+//! memory the caller provides to a [`crate::BufPlanner`] (capacities set at
+//! creation; [`PlannerLayout`] says how much). Both run the same code
+//! (`Core`), so they give the same poses for the same inputs.
+//!
+//! Layout of the caller's memory, in this order, every table 4-byte
+//! aligned and unpadded (`cap` target slots, `h` steps):
+//!
+//! | table | element | count | bytes |
+//! |---|---|---|---|
+//! | predicted cell of target k at step i (`k·h + i`) | `u32` | cap·h | 4·cap·h |
+//! | slot 0's interval of target k at step i (`i·cap + k`) | `[f32; 2]` | cap·h | 8·cap·h |
+//! | positions, velocities, next positions, one step of another slot's intervals | `[f32; 2]` | 4·cap | 32·cap |
+//! | heading angles | `f32` | cap | 4·cap |
+//!
+//! so `bytes = cap·(12·h + 36)`: 70,656 B for 256 targets at h = 20.
+
+use zerocopy::{FromBytes, IntoBytes, KnownLayout};
+
+/// Most steps a [`crate::BufPlanner`] plans (its inline part is sized for this).
+pub const MAX_HORIZON: usize = 20;
+/// Most target slots (visible + ghosts) of a [`crate::BufPlanner`].
+pub const MAX_CAPACITY: usize = 4096;
+
+/// An interval that holds nothing (`s > t`).
+pub(crate) const EMPTY: [f32; 2] = [1.0, 0.0];
+
+/// Memory a [`crate::BufPlanner`] needs for its per-target tables.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PlannerLayout {
+    /// Size of the work memory. [Unit: bytes]
+    pub bytes: usize,
+    /// Alignment its start must have. [Unit: bytes]
+    pub align: usize,
+}
+
+impl PlannerLayout {
+    /// Work memory for `capacity` targets (visible + ghosts) and `horizon`
+    /// steps; `None` when `capacity` is 0 or above [`MAX_CAPACITY`], or
+    /// `horizon` is not in `1..=MAX_HORIZON`.
+    pub const fn new(capacity: usize, horizon: usize) -> Option<PlannerLayout> {
+        if capacity == 0 || capacity > MAX_CAPACITY || horizon == 0 || horizon > MAX_HORIZON {
+            return None;
+        }
+        // Bounded above: 4096 · (12 · 20 + 36) < 2^21, no overflow.
+        Some(PlannerLayout {
+            bytes: capacity * (12 * horizon + 36),
+            align: 4,
+        })
+    }
+}
+
+/// Why a [`crate::BufPlanner`] could not be made over the memory given.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BufError {
+    /// Capacity 0 or above [`MAX_CAPACITY`].
+    BadCapacity,
+    /// The memory is smaller than [`PlannerLayout::bytes`]. [Unit: bytes]
+    TooSmall {
+        /// Bytes needed.
+        need: usize,
+        /// Bytes given.
+        got: usize,
+    },
+    /// The memory does not start at a multiple of `align` bytes.
+    Misaligned {
+        /// Alignment needed. [Unit: bytes]
+        align: usize,
+    },
+}
+
+impl core::fmt::Display for BufError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            BufError::BadCapacity => {
+                write!(f, "planner capacity must be 1..={MAX_CAPACITY} targets")
+            }
+            BufError::TooSmall { need, got } => {
+                write!(f, "planner memory too small: {got} bytes, {need} needed")
+            }
+            BufError::Misaligned { align } => {
+                write!(f, "planner memory must be aligned to {align} bytes")
+            }
+        }
+    }
+}
+
+/// The per-target tables, borrowed (see the module overview).
+#[derive(Debug)]
+pub(crate) struct Work<'b> {
+    /// Target slots (visible + ghosts).
+    pub cap: usize,
+    /// Steps per target in `cells` (the row stride).
+    pub hs: usize,
+    /// Positions. [Size: cap] [Unit: world units]
+    pub pos: &'b mut [[f32; 2]],
+    /// Velocities. [Size: cap] [Unit: world units / s]
+    pub vel: &'b mut [[f32; 2]],
+    /// Predicted positions one step ahead (for the heading). [Size: cap]
+    pub next_pos: &'b mut [[f32; 2]],
+    /// One step's intervals in a switch slot, filled on demand. [Size: cap]
+    pub ivs: &'b mut [[f32; 2]],
+    /// Scratch for the heading's angular sweep. [Size: cap] [Unit: rad]
+    pub angles: &'b mut [f32],
+    /// Predicted cell of target k at step i+1 at `k·hs + i`. [Size: cap × hs]
+    pub cells: &'b mut [u32],
+    /// Slot 0's interval of target k at step i at `i·cap + k`; `EMPTY` when
+    /// none. [Size: hs × cap] [Unit: path parameter]
+    pub iv0: &'b mut [[f32; 2]],
+}
+
+impl<'b> Work<'b> {
+    /// A shorter borrow of the same tables.
+    pub fn reborrow(&mut self) -> Work<'_> {
+        Work {
+            cap: self.cap,
+            hs: self.hs,
+            pos: &mut *self.pos,
+            vel: &mut *self.vel,
+            next_pos: &mut *self.next_pos,
+            ivs: &mut *self.ivs,
+            angles: &mut *self.angles,
+            cells: &mut *self.cells,
+            iv0: &mut *self.iv0,
+        }
+    }
+
+    /// Predicted cell of target `k` at step `i` (`u32::MAX` off the table).
+    pub fn cell(&self, k: usize, i: usize) -> u32 {
+        self.cells.get(k * self.hs + i).copied().unwrap_or(u32::MAX)
+    }
+
+    /// Slot 0's intervals of targets `0..n` at step `i`.
+    pub fn iv0_row(&self, i: usize, n: usize) -> &[[f32; 2]] {
+        let a = i * self.cap;
+        self.iv0.get(a..a + n).unwrap_or(&[])
+    }
+
+    /// Slot 0's intervals of targets `0..n` at step `i`, to write.
+    pub fn iv0_row_mut(&mut self, i: usize, n: usize) -> &mut [[f32; 2]] {
+        let a = i * self.cap;
+        self.iv0.get_mut(a..a + n).unwrap_or(&mut [])
+    }
+
+    /// Carve the tables for `cap` targets and `h` steps out of `mem`
+    /// (checked against [`PlannerLayout`]) and fill them with their
+    /// starting values.
+    pub fn carve(mem: &'b mut [u8], cap: usize, h: usize) -> Result<Work<'b>, BufError> {
+        let layout = PlannerLayout::new(cap, h).ok_or(BufError::BadCapacity)?;
+        if mem.len() < layout.bytes {
+            return Err(BufError::TooSmall {
+                need: layout.bytes,
+                got: mem.len(),
+            });
+        }
+        if !(mem.as_ptr() as usize).is_multiple_of(layout.align) {
+            return Err(BufError::Misaligned {
+                align: layout.align,
+            });
+        }
+        let mut rest = mem;
+        let mis = BufError::Misaligned {
+            align: layout.align,
+        };
+        let cells = take::<u32>(&mut rest, cap * h).ok_or(mis)?;
+        let iv0 = take::<[f32; 2]>(&mut rest, cap * h).ok_or(mis)?;
+        let pos = take::<[f32; 2]>(&mut rest, cap).ok_or(mis)?;
+        let vel = take::<[f32; 2]>(&mut rest, cap).ok_or(mis)?;
+        let next_pos = take::<[f32; 2]>(&mut rest, cap).ok_or(mis)?;
+        let ivs = take::<[f32; 2]>(&mut rest, cap).ok_or(mis)?;
+        let angles = take::<f32>(&mut rest, cap).ok_or(mis)?;
+        cells.fill(u32::MAX);
+        iv0.fill(EMPTY);
+        pos.fill([0.0; 2]);
+        vel.fill([0.0; 2]);
+        next_pos.fill([0.0; 2]);
+        ivs.fill(EMPTY);
+        angles.fill(0.0);
+        Ok(Work {
+            cap,
+            hs: h,
+            pos,
+            vel,
+            next_pos,
+            ivs,
+            angles,
+            cells,
+            iv0,
+        })
+    }
+}
+
+/// The first `n` elements of type `T` from the front of `rest` (which then
+/// holds what is left); `None` when there is not enough or the front is
+/// not aligned for `T`.
+fn take<'b, T>(rest: &mut &'b mut [u8], n: usize) -> Option<&'b mut [T]>
+where
+    [T]: FromBytes + IntoBytes + KnownLayout<PointerMetadata = usize>,
+{
+    let bytes = core::mem::take(rest);
+    let (head, tail) = <[T]>::mut_from_prefix_with_elems(bytes, n).ok()?;
+    *rest = tail;
+    Some(head)
+}
+
+/// The per-target tables as fixed arrays inside a [`crate::Planner`].
+#[derive(Clone, Debug)]
+pub(crate) struct Store<const N: usize, const H: usize> {
+    pos: [[f32; 2]; N],
+    vel: [[f32; 2]; N],
+    next_pos: [[f32; 2]; N],
+    ivs: [[f32; 2]; N],
+    angles: [f32; N],
+    cells: [[u32; H]; N],
+    iv0: [[[f32; 2]; N]; H],
+}
+
+impl<const N: usize, const H: usize> Store<N, H> {
+    /// Empty tables.
+    pub const fn new() -> Self {
+        Store {
+            pos: [[0.0; 2]; N],
+            vel: [[0.0; 2]; N],
+            next_pos: [[0.0; 2]; N],
+            ivs: [EMPTY; N],
+            angles: [0.0; N],
+            cells: [[u32::MAX; H]; N],
+            iv0: [[EMPTY; N]; H],
+        }
+    }
+
+    /// The tables as a [`Work`].
+    pub fn work(&mut self) -> Work<'_> {
+        Work {
+            cap: N,
+            hs: H,
+            pos: &mut self.pos,
+            vel: &mut self.vel,
+            next_pos: &mut self.next_pos,
+            ivs: &mut self.ivs,
+            angles: &mut self.angles,
+            cells: self.cells.as_flattened_mut(),
+            iv0: self.iv0.as_flattened_mut(),
+        }
+    }
+
+    /// Positions (visible, then ghosts).
+    pub fn pos(&self) -> &[[f32; 2]] {
+        &self.pos
+    }
+}

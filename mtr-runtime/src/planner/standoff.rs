@@ -1,0 +1,138 @@
+//! The stand-off weight (DESIGN.md #12) and the path linearisation it and
+//! the range clipping share.
+//!
+//! **In:** the path linearised at the group's foot point ([`Lin`]) and the
+//! predicted group's centroid and covariance at one step ([`Group`]).
+//! **Out:** per path parameter, the share (0..1] of the group's width the
+//! view cone holds from there ([`Standoff::weight`]), and per target the
+//! MTR interval clipped to the view range ([`Lin::clip`]).
+// `!(a <= b)` is deliberate: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+/// A path linearised at one parameter: `point(u) ≈ p + (u − f)·len·tau`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Lin {
+    /// Parameter of the linearisation point. [Unit: fraction of the path]
+    pub(crate) f: f32,
+    /// The point. [Unit: world units]
+    pub(crate) p: [f32; 2],
+    /// Unit tangent there.
+    pub(crate) tau: [f32; 2],
+    /// Path length (1 for an empty path). [Unit: world units]
+    pub(crate) len: f32,
+}
+
+pub(crate) const LIN0: Lin = Lin {
+    f: 0.0,
+    p: [0.0; 2],
+    tau: [1.0, 0.0],
+    len: 1.0,
+};
+
+impl Lin {
+    /// The MTR interval `[s, t]` of a target at `q`, clipped to the path
+    /// parameters within `r_far` of it (see `Core::lookup_intervals`): with
+    /// foot `f + (q − p)·τ / len` and perpendicular distance `e`, the clip
+    /// is `foot ± 0.9·√(r_far² − e²) / len`; an interval the clip would
+    /// empty is kept whole.
+    pub(crate) fn clip(&self, q: [f32; 2], s: f32, t: f32, r_far: f32) -> [f32; 2] {
+        let Lin { f, p, tau, len } = *self;
+        let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+        let foot = f + (dx * tau[0] + dy * tau[1]) / len;
+        let perp = dx * tau[1] - dy * tau[0];
+        let r2 = r_far * r_far - perp * perp;
+        let rho = if r2 > 0.0 {
+            0.9 * libm::sqrtf(r2) / len
+        } else {
+            0.0
+        };
+        let (a, b) = (s.max(foot - rho), t.min(foot + rho));
+        if a <= b { [a, b] } else { [s, t] }
+    }
+}
+
+/// The predicted group at one step, for the stand-off weight.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Group {
+    /// Centroid. [Unit: world units]
+    pub(crate) c: [f32; 2],
+    /// Covariance (xx, xy, yy). [Unit: world units²]
+    pub(crate) cov: [f32; 3],
+    /// Members counted (0: no stand-off at this step).
+    pub(crate) n: u32,
+}
+
+pub(crate) const GROUP0: Group = Group {
+    c: [0.0; 2],
+    cov: [0.0; 3],
+    n: 0,
+};
+
+/// The stand-off weight of the path points at one step (a `Copy` value
+/// so the bin scan can use it while the planner's bins are borrowed).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Standoff {
+    pub(crate) lin: Lin,
+    pub(crate) grp: Group,
+    /// `tan(α/2)`, or 0 when the cone is wide enough for any group (α ≥ π).
+    pub(crate) tan_half: f32,
+}
+
+impl Standoff {
+    /// Share (0..1] of the group's width that fits in the view cone from the
+    /// path point `x` at parameter `u`. The group is taken as the ellipse of
+    /// half-axes `R∥ = 2σ∥` along the line of sight and `R⊥ = 2σ⊥` across it
+    /// (σ² from the covariance, projected on the direction `x → c` and its
+    /// normal). The tangents from `x` to that ellipse make the half angle
+    /// `atan(R⊥ / √(|c − x|² − R∥²))`, so the cone holds the group when
+    /// `√(|c − x|² − R∥²)·tan(α/2) ≥ R⊥`; the weight is the left side over
+    /// 1.2× the right (a margin), capped at 1 (and at least 0.02–0.05, growing away from
+    /// the centroid, so a path that runs only through the group still counts
+    /// its targets). 1 with no stand-off.
+    pub(crate) fn weight(&self, u: f32) -> f32 {
+        if self.tan_half <= 0.0 || self.grp.n < 2 {
+            return 1.0;
+        }
+        let l = self.lin;
+        let x = [
+            l.p[0] + (u - l.f) * l.len * l.tau[0],
+            l.p[1] + (u - l.f) * l.len * l.tau[1],
+        ];
+        let (gx, gy) = (self.grp.c[0] - x[0], self.grp.c[1] - x[1]);
+        let d2 = gx * gx + gy * gy;
+        let [sxx, sxy, syy] = self.grp.cov;
+        // σ⊥² = n⊥ᵀ Σ n⊥ with n⊥ = (−gy, gx)/|g|; σ∥² with (gx, gy)/|g|.
+        let (var_perp, var_along) = if d2 > 0.0 {
+            (
+                (sxx * gy * gy - 2.0 * sxy * gx * gy + syy * gx * gx) / d2,
+                (sxx * gx * gx + 2.0 * sxy * gx * gy + syy * gy * gy) / d2,
+            )
+        } else {
+            (0.5 * (sxx + syy), 0.5 * (sxx + syy))
+        };
+        let r_perp2 = 4.0 * var_perp.max(0.0);
+        if !(r_perp2 > 0.0) {
+            return 1.0;
+        }
+        let r_along2 = 4.0 * var_along.max(0.0);
+        let depth2 = d2 - r_along2;
+        let w = if depth2 > 0.0 {
+            // 1.2: a margin for the ellipse model (2σ does not hold every
+            // member) and for the camera's lag.
+            libm::sqrtf(depth2 / r_perp2) * self.tan_half / 1.2
+        } else {
+            0.0
+        };
+        // Inside the group the floor still grows with the distance from
+        // the centroid, so a camera in the middle of it has a way out
+        // (regression: a flat floor tied every nearby point and the camera
+        // stayed inside a standing group).
+        let out = if r_along2 > 0.0 {
+            libm::sqrtf(d2 / r_along2).min(1.0)
+        } else {
+            1.0
+        };
+        let floor = 0.02 + 0.03 * out;
+        if w >= 1.0 { 1.0 } else { w.max(floor) }
+    }
+}
