@@ -68,6 +68,8 @@ const DEGENERATE_SWITCH: u32 = 8;
 ///
 /// Fill it with [`Lp::reset`], [`Lp::set_var`], [`Lp::set_row`] /
 /// [`Lp::set_coef`], then [`Lp::solve`]. Reusable: `reset` clears it.
+/// `solve` works on the matrix in place, so a second `solve` needs the
+/// problem filled again.
 #[derive(Clone, Debug)]
 pub struct Lp<const M: usize, const N: usize> {
     m: usize,
@@ -80,9 +82,10 @@ pub struct Lp<const M: usize, const N: usize> {
     /// Row ranges = bounds of the logical variables. [Size: M]
     rlo: [f64; M],
     rhi: [f64; M],
-    /// Constraint matrix as given (kept so `solve` can be called again). [Size: M×N]
-    a: [[f64; N]; M],
-    /// Tableau `B⁻¹·[A | −I]`, structural part. [Size: M×N]
+    /// Tableau `B⁻¹·[A | −I]`, structural part; before `solve` the
+    /// constraint matrix `A` as given (entered straight into the tableau,
+    /// so `solve` consumes it: fill the problem again to solve again).
+    /// [Size: M×N]
     ts: [[f64; N]; M],
     /// Tableau, logical part. [Size: M×M]
     tl: [[f64; M]; M],
@@ -112,6 +115,36 @@ impl<const M: usize, const N: usize> Default for Lp<M, N> {
 }
 
 impl<const M: usize, const N: usize> Lp<M, N> {
+    /// An LP whose every byte is zero, for a place that is reused: the
+    /// planner switches its scratch memory between the LP and the route
+    /// search by assigning a constant, and an all-zero constant compiles to
+    /// a `memset` (no copy of kilobytes from flash). Only for filling with
+    /// [`Lp::reset`] before use: it reads as solved with no variables.
+    pub(crate) const fn zeroed() -> Self {
+        Lp {
+            m: 0,
+            n: 0,
+            c: [0.0; N],
+            lo: [0.0; N],
+            hi: [0.0; N],
+            rlo: [0.0; M],
+            rhi: [0.0; M],
+            ts: [[0.0; N]; M],
+            tl: [[0.0; M]; M],
+            ds: [0.0; N],
+            dl: [0.0; M],
+            xs: [0.0; N],
+            xl: [0.0; M],
+            art: [0.0; M],
+            basis: [0; M],
+            pos_s: [0; N],
+            pos_l: [0; M],
+            status: LpStatus::Optimal,
+            iterations: 0,
+            objective: 0.0,
+        }
+    }
+
     /// An empty problem (0 rows, 0 variables).
     pub const fn new() -> Self {
         Lp {
@@ -122,7 +155,6 @@ impl<const M: usize, const N: usize> Lp<M, N> {
             hi: [0.0; N],
             rlo: [0.0; M],
             rhi: [0.0; M],
-            a: [[0.0; N]; M],
             ts: [[0.0; N]; M],
             tl: [[0.0; M]; M],
             ds: [0.0; N],
@@ -154,7 +186,7 @@ impl<const M: usize, const N: usize> Lp<M, N> {
         for r in 0..rm {
             self.rlo[r] = 0.0;
             self.rhi[r] = 0.0;
-            self.a[r][..vn].fill(0.0);
+            self.ts[r][..vn].fill(0.0);
         }
         self.status = LpStatus::InvalidInput;
         self.iterations = 0;
@@ -181,7 +213,7 @@ impl<const M: usize, const N: usize> Lp<M, N> {
     /// Matrix entry `a[r][j]` (ignored if out of range).
     pub fn set_coef(&mut self, r: usize, j: usize, v: f64) {
         if r < self.m.min(M) && j < self.n.min(N) {
-            self.a[r][j] = v;
+            self.ts[r][j] = v;
         }
     }
 
@@ -221,7 +253,7 @@ impl<const M: usize, const N: usize> Lp<M, N> {
             if bad_bounds(self.rlo[r], self.rhi[r]) {
                 return Err(LpStatus::InvalidInput);
             }
-            if self.a[r][..self.n].iter().any(|v| !v.is_finite()) {
+            if self.ts[r][..self.n].iter().any(|v| !v.is_finite()) {
                 return Err(LpStatus::InvalidInput);
             }
         }
@@ -342,7 +374,7 @@ impl<const M: usize, const N: usize> Lp<M, N> {
         for r in 0..m {
             let mut ax = 0.0;
             for j in 0..n {
-                ax += self.a[r][j] * self.xs[j];
+                ax += self.ts[r][j] * self.xs[j];
             }
             let w = ax.max(self.rlo[r]).min(self.rhi[r]);
             self.xl[r] = w;
@@ -352,9 +384,10 @@ impl<const M: usize, const N: usize> Lp<M, N> {
             let sigma = if resid < 0.0 { -1.0 } else { 1.0 };
             self.art[r] = sigma * resid;
             self.basis[r] = usize::MAX;
-            // Tableau row = σ·(a_r, −e_r) (B = diag(σ), B⁻¹ = diag(σ)).
+            // Tableau row = σ·(a_r, −e_r) (B = diag(σ), B⁻¹ = diag(σ)),
+            // scaled in place: `ts` holds `a_r` until here.
             for j in 0..n {
-                self.ts[r][j] = sigma * self.a[r][j];
+                self.ts[r][j] *= sigma;
             }
             self.tl[r][..m].fill(0.0);
             self.tl[r][r] = -sigma;

@@ -19,15 +19,15 @@
 
 use crate::map::MtrMap;
 
-/// Most search nodes. Memory ≈ 16 B per node + 4 B per table slot.
-pub const ROUTE_NODES: usize = 1024;
+/// Most search nodes. Memory ≈ 24 B per node (node, heap entry) + 4 B per
+/// table slot (two per node) + one bit per node.
+pub const ROUTE_NODES: usize = 256;
 const TABLE: usize = 2 * ROUTE_NODES;
 const NONE: u32 = u32::MAX;
 const EMPTY_NODE: Node = Node {
     cell: NONE,
     parent: NONE,
     g: 0.0,
-    closed: false,
 };
 
 #[derive(Clone, Copy, Debug)]
@@ -35,13 +35,14 @@ struct Node {
     cell: u32,
     parent: u32,
     g: f32,
-    closed: bool,
 }
 
 /// Fixed working memory of the route search.
 #[derive(Clone, Debug)]
 pub struct Router {
     nodes: [Node; ROUTE_NODES],
+    /// Bit `k` set: node `k` is closed.
+    closed: [u32; ROUTE_NODES / 32],
     n: usize,
     table: [u32; TABLE],
     heap: [(f32, u32, u32); ROUTE_NODES],
@@ -56,10 +57,31 @@ impl Default for Router {
 }
 
 impl Router {
+    /// A router whose every byte is zero (see `Lp::zeroed`): every search
+    /// clears the table and the counters it uses before it starts, and
+    /// writes a node before reading it, so this is as good as [`Router::new`].
+    pub(crate) const fn zeroed() -> Self {
+        const Z: Node = Node {
+            cell: 0,
+            parent: 0,
+            g: 0.0,
+        };
+        Router {
+            nodes: [Z; ROUTE_NODES],
+            closed: [0; ROUTE_NODES / 32],
+            n: 0,
+            table: [0; TABLE],
+            heap: [(0.0, 0, 0); ROUTE_NODES],
+            heap_len: 0,
+            seq: 0,
+        }
+    }
+
     /// Empty router.
     pub const fn new() -> Self {
         Router {
             nodes: [EMPTY_NODE; ROUTE_NODES],
+            closed: [0; ROUTE_NODES / 32],
             n: 0,
             table: [NONE; TABLE],
             heap: [(0.0, 0, 0); ROUTE_NODES],
@@ -72,6 +94,20 @@ impl Router {
     /// are handed out below `ROUTE_NODES`).
     fn node(&self, k: u32) -> Node {
         self.nodes.get(k as usize).copied().unwrap_or(EMPTY_NODE)
+    }
+
+    fn is_closed(&self, k: u32) -> bool {
+        let k = k as usize;
+        self.closed
+            .get(k / 32)
+            .is_some_and(|w| w & (1 << (k % 32)) != 0)
+    }
+
+    fn close(&mut self, k: u32) {
+        let k = k as usize;
+        if let Some(w) = self.closed.get_mut(k / 32) {
+            *w |= 1 << (k % 32);
+        }
     }
 
     fn slot(&self, cell: u32) -> usize {
@@ -163,6 +199,7 @@ impl Router {
             libm::sqrtf(dx * dx + dy * dy)
         };
         self.table = [NONE; TABLE];
+        self.closed = [0; ROUTE_NODES / 32];
         self.n = 0;
         self.heap_len = 0;
         self.seq = 0;
@@ -171,7 +208,6 @@ impl Router {
             cell: sc,
             parent: NONE,
             g: 0.0,
-            closed: false,
         };
         self.n = 1;
         let s0 = self.slot(sc);
@@ -183,14 +219,13 @@ impl Router {
         let mut best = 0u32;
         let mut best_h = f32::INFINITY;
         while let Some(k) = self.pop() {
-            let Some(nk) = self.nodes.get_mut(k as usize) else {
+            let Some(&node) = self.nodes.get(k as usize) else {
                 continue;
             };
-            let node = *nk;
-            if node.closed {
+            if self.is_closed(k) {
                 continue;
             }
-            nk.closed = true;
+            self.close(k);
             let hp = hdist(map.cell_center(node.cell));
             if hp < best_h {
                 best_h = hp;
@@ -235,10 +270,11 @@ impl Router {
                 let sl = self.slot(nc);
                 let existing = self.table.get(sl).copied().unwrap_or(NONE);
                 if existing != NONE {
+                    let closed = self.is_closed(existing);
                     let Some(e) = self.nodes.get_mut(existing as usize) else {
                         continue;
                     };
-                    if e.closed || e.g <= g {
+                    if closed || e.g <= g {
                         continue;
                     }
                     e.g = g;
@@ -256,7 +292,6 @@ impl Router {
                     cell: nc,
                     parent: k,
                     g,
-                    closed: false,
                 };
                 *t = id;
                 self.n += 1;

@@ -7,13 +7,17 @@
 //!   walking along path 0, with ghosts; the peak over all frames;
 //! - **scenario**: the whole `scenario::digest` run (planner value + 300
 //!   steps + the scenario's locals);
-//! - `size_of::<Planner<16, 20>>()`, for comparison.
+//! - the planner's memory: `size_of::<Planner<16, 20>>()` and
+//!   `size_of::<Planner<128, 20>>()`, and for the planner over caller
+//!   memory `size_of::<BufPlanner>()` plus its tables for 16 targets.
 //!
 //! Fails when a figure reaches the painted depth (it would be a lower
-//! bound only) or `step` exceeds `STEP_BUDGET`.
+//! bound only), `step` exceeds `STEP_BUDGET`, or a planner exceeds its
+//! memory budget (`SMALL_BUDGET`, `LARGE_BUDGET`): many Cortex-M4F parts
+//! have 64–128 KiB of SRAM in all, shared with the rest of the firmware.
 use super::Failure;
 use cortex_m_semihosting::hprintln;
-use mtr_runtime::{CameraPose, MtrMap, Planner, TargetObs, scenario, sees};
+use mtr_runtime::{BufPlanner, CameraPose, MtrMap, Planner, PlannerLayout, TargetObs, scenario, sees};
 
 const PATTERN: u32 = 0xA5C3_5A3C;
 /// Bytes painted below the stack pointer.
@@ -22,7 +26,11 @@ const PAINT: usize = 128 * 1024;
 /// function's own frame lives there).
 const GAP: usize = 512;
 /// Most stack `step` may use. [Unit: bytes]
-const STEP_BUDGET: usize = 16 * 1024;
+const STEP_BUDGET: usize = 2 * 1024;
+/// Most memory of a planner for 16 targets, horizon 20. [Unit: bytes]
+const SMALL_BUDGET: usize = 16 * 1024;
+/// Most memory of a planner for 128 targets, horizon 20. [Unit: bytes]
+const LARGE_BUDGET: usize = 64 * 1024;
 
 fn sp() -> usize {
     cortex_m::register::msp::read() as usize
@@ -109,13 +117,38 @@ fn measure_scenario(map: &MtrMap<'_>) -> usize {
 pub fn run(map: &MtrMap<'_>) -> Result<u32, Failure> {
     let step = measure_step(map);
     let whole = measure_scenario(map);
-    let size = core::mem::size_of::<Planner<'_, 16, 20>>();
+    let small = core::mem::size_of::<Planner<'_, 16, 20>>();
+    let large = core::mem::size_of::<Planner<'_, 128, 20>>();
+    let table = |n| PlannerLayout::new(n, 20).map_or(usize::MAX, |l| l.bytes);
+    let buf = core::mem::size_of::<BufPlanner<'_, '_>>();
     hprintln!(
-        "     stack: Planner<16,20>::step {} B peak; whole scenario {} B; size_of Planner<16,20> {} B",
+        "     stack: Planner<16,20>::step {} B peak (budget {}); whole scenario {} B",
         step,
-        whole,
-        size
+        STEP_BUDGET,
+        whole
     );
+    hprintln!(
+        "     memory: Planner<16,20> {} B (budget {}), Planner<128,20> {} B (budget {}); BufPlanner {} B + tables {} B (16 targets) / {} B (128)",
+        small,
+        SMALL_BUDGET,
+        large,
+        LARGE_BUDGET,
+        buf,
+        table(16),
+        table(128)
+    );
+    if small > SMALL_BUDGET || buf.saturating_add(table(16)) > SMALL_BUDGET {
+        return Err(Failure {
+            item: 2,
+            what: "a 16-target planner exceeds SMALL_BUDGET",
+        });
+    }
+    if large > LARGE_BUDGET || buf.saturating_add(table(128)) > LARGE_BUDGET {
+        return Err(Failure {
+            item: 3,
+            what: "a 128-target planner exceeds LARGE_BUDGET",
+        });
+    }
     if step >= PAINT || whole >= PAINT {
         return Err(Failure {
             item: 0,
@@ -128,5 +161,5 @@ pub fn run(map: &MtrMap<'_>) -> Result<u32, Failure> {
             what: "Planner::step uses more stack than STEP_BUDGET",
         });
     }
-    Ok(2)
+    Ok(4)
 }

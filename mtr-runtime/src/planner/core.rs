@@ -38,6 +38,50 @@ pub(crate) struct Neighbour {
     gap: f32,
 }
 
+/// Working memory that one stage at a time uses: the LP (on path) or the
+/// route search (off path, [`Router`]). Neither keeps anything from one
+/// call to the next, so they share one place (memory: the larger of the
+/// two, not their sum).
+#[derive(Clone, Debug)]
+// Both variants are ~8 KiB at H = 20 (the point is to hold one of them).
+#[allow(clippy::large_enum_variant)]
+enum Scratch<const H: usize> {
+    Lp(Lp<H, H>),
+    Route(Router),
+}
+
+impl<const H: usize> Scratch<H> {
+    // Switching writes an all-zero value (`Lp::zeroed`, `Router::zeroed`),
+    // which compiles to a `memset` straight into place. Measured on the
+    // Cortex-M4F: building `Lp::new()` / `Router::new()` as a temporary put
+    // ~8 KiB each on the stack (`step` peaked at 21 KiB instead of 1.7
+    // KiB), and a constant with a non-zero byte is copied from 8 KiB of
+    // flash.
+    const LP: Self = Scratch::Lp(Lp::zeroed());
+
+    /// The LP, made empty if the route search had the place.
+    fn lp(&mut self) -> Option<&mut Lp<H, H>> {
+        if !matches!(self, Scratch::Lp(_)) {
+            *self = Self::LP;
+        }
+        match self {
+            Scratch::Lp(lp) => Some(lp),
+            Scratch::Route(_) => None,
+        }
+    }
+
+    /// The route search, made empty if the LP had the place.
+    fn router(&mut self) -> Option<&mut Router> {
+        if !matches!(self, Scratch::Route(_)) {
+            *self = Scratch::Route(Router::zeroed());
+        }
+        match self {
+            Scratch::Route(r) => Some(r),
+            Scratch::Lp(_) => None,
+        }
+    }
+}
+
 /// The planner's state that does not grow with the number of targets.
 #[derive(Clone, Debug)]
 pub(crate) struct State<'m, const H: usize> {
@@ -57,7 +101,8 @@ pub(crate) struct State<'m, const H: usize> {
     /// Targets with an interval, per slot and step (bound for pruning).
     cnt: [[u16; H]; SLOTS],
     bins: [i32; BINS + 1],
-    lp: Lp<H, H>,
+    /// The LP (on path) or the route search (off path).
+    scratch: Scratch<H>,
     /// The current plan (parameters on `plan_mtr`), steps 1..plan_len.
     plan_x: [f32; H],
     pub(crate) plan_pts: [[f32; 2]; H],
@@ -69,7 +114,6 @@ pub(crate) struct State<'m, const H: usize> {
     neigh: [Neighbour; MAX_NEIGHBOURS],
     n_neigh: usize,
     neigh_of: u32,
-    router: Router,
     // group memory for ghosts when nothing is visible
     last_anchor: Option<[f32; 2]>,
     last_vel: [f32; 2],
@@ -136,7 +180,7 @@ impl<'m, const H: usize> State<'m, H> {
             sub: [(1.0, 0.0); H],
             cnt: [[0; H]; SLOTS],
             bins: [0; BINS + 1],
-            lp: Lp::new(),
+            scratch: Scratch::LP,
             plan_x: [0.0; H],
             plan_pts: [[0.0; 2]; H],
             plan_len: 0,
@@ -147,7 +191,6 @@ impl<'m, const H: usize> State<'m, H> {
             neigh: [Neighbour::default(); MAX_NEIGHBOURS],
             n_neigh: 0,
             neigh_of: u32::MAX,
-            router: Router::new(),
             last_anchor: None,
             last_vel: [0.0; 2],
             last_spread: 0.0,
@@ -430,7 +473,10 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             status.insert(Status::SWITCHED_MTR);
             return;
         }
-        let Some(wp) = self.st.router.next_waypoint(&self.map, p, gp) else {
+        let Some(router) = self.st.scratch.router() else {
+            return;
+        };
+        let Some(wp) = router.next_waypoint(&self.map, p, gp) else {
             return;
         };
         self.st.pose.pos = move_toward(p, wp, step);
@@ -961,31 +1007,33 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         let sign = if dir == Direction::Forward { -1.0 } else { 1.0 };
         let mut kk = k;
         let mut solved = false;
+        let st = &mut *self.st;
         while kk > 0 {
-            self.st.lp.reset(kk - 1, kk);
+            let Some(lp) = st.scratch.lp() else { break };
+            lp.reset(kk - 1, kk);
             for i in 0..kk {
-                let (s, t) = self.st.sub[i];
+                let (s, t) = st.sub[i];
                 let (mut lo, mut hi) = (s as f64, t as f64);
                 if i == 0 {
                     lo = lo.max(x0 - d);
                     hi = hi.min(x0 + d);
                 }
-                self.st.lp.set_var(i, sign, lo, hi.max(lo));
+                lp.set_var(i, sign, lo, hi.max(lo));
             }
             for r in 0..kk - 1 {
-                self.st.lp.set_row(r, -d, d);
-                self.st.lp.set_coef(r, r, -1.0);
-                self.st.lp.set_coef(r, r + 1, 1.0);
+                lp.set_row(r, -d, d);
+                lp.set_coef(r, r, -1.0);
+                lp.set_coef(r, r + 1, 1.0);
             }
-            if self.st.lp.solve() == LpStatus::Optimal {
+            if lp.solve() == LpStatus::Optimal {
                 solved = true;
                 break;
             }
             kk -= 1;
         }
-        if solved {
-            for i in 0..kk {
-                self.st.plan_x[i] = self.st.lp.x()[i] as f32;
+        if solved && let Some(lp) = st.scratch.lp() {
+            for (x, &v) in st.plan_x.iter_mut().zip(lp.x()).take(kk) {
+                *x = v as f32;
             }
         } else {
             status.insert(Status::LP_FALLBACK);
