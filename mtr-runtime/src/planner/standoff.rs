@@ -116,6 +116,14 @@ impl Standoff {
         }
         let r_along2 = 4.0 * var_along.max(0.0);
         let depth2 = d2 - r_along2;
+        // Saturated far from the group (most path points): w ≥ 1 for sure
+        // when depth²·tan² ≥ 1.44·R⊥² by a margin far above rounding, so the
+        // square roots below are skipped (same result: the exact w would be
+        // ≥ 1 too).
+        let t2 = self.tan_half * self.tan_half;
+        if depth2 * t2 > 1.44 * r_perp2 * 1.001 {
+            return 1.0;
+        }
         let w = if depth2 > 0.0 {
             // 1.2: a margin for the ellipse model (2σ does not hold every
             // member) and for the camera's lag.
@@ -123,6 +131,9 @@ impl Standoff {
         } else {
             0.0
         };
+        if w >= 1.0 {
+            return 1.0;
+        }
         // Inside the group the floor still grows with the distance from
         // the centroid, so a camera in the middle of it has a way out
         // (regression: a flat floor tied every nearby point and the camera
@@ -133,6 +144,6 @@ impl Standoff {
             1.0
         };
         let floor = 0.02 + 0.03 * out;
-        if w >= 1.0 { 1.0 } else { w.max(floor) }
+        w.max(floor)
     }
 }

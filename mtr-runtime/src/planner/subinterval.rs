@@ -64,6 +64,11 @@ pub(crate) fn best_subinterval(
         if run <= 0 {
             continue;
         }
+        // The weight is at most 1: a bin whose raw count is below the best
+        // weighted score cannot win (nor tie), so its weight is not needed.
+        if best.is_some_and(|bb| (run as f32) < bb.1) {
+            continue;
+        }
         let c = (j as f32 + 0.5) / b;
         let w = so.weight(c);
         let score = run as f32 * w;
