@@ -30,7 +30,7 @@ use mtr_runtime::{
 };
 use mtrc::model::CompileParams;
 use mtrc::read::{ReadOptions, read_map};
-use std::fmt::Write as _;
+use core::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
