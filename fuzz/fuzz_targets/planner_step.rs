@@ -70,6 +70,7 @@ fn run<const N: usize, const H: usize>(map: MtrMap<'_>, b: &mut Bytes<'_>) {
         ghosts: b.u8() % 2 == 0,
         unlimited_speed: b.u8() % 4 == 0,
         standoff: b.u8() % 4 != 0,
+        search: b.u8() % 4 != 0,
     };
     let start = CameraPose {
         pos: [b.f(0), b.f(1)],

@@ -29,6 +29,6 @@ pub use camera::{CameraPose, View, sees};
 pub use map::{Entries, Entry, MtrMap};
 pub use mtr_format::{Check, LoadError};
 pub use planner::{
-    BufError, BufPlanner, MAX_CAPACITY, MAX_HORIZON, Planner, PlannerConfig, PlannerLayout, Status,
-    StepOutput, TargetObs,
+    BufError, BufPlanner, MAX_CAPACITY, MAX_HORIZON, Planner, PlannerConfig, PlannerLayout,
+    SearchInfo, Status, StepOutput, TargetObs,
 };

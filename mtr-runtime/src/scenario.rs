@@ -35,6 +35,7 @@ pub fn config(map: &MtrMap) -> PlannerConfig {
         ghosts: true,
         unlimited_speed: false,
         standoff: true,
+        search: true,
     }
 }
 

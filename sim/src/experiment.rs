@@ -32,6 +32,9 @@ pub enum CameraKind {
     Mtr,
     /// The MTR planner without ghost targets.
     MtrNoGhost,
+    /// The MTR planner without the search while blind
+    /// (`mtr_runtime::PlannerConfig::search` off): what the search adds.
+    MtrNoSearch,
     /// The MTR planner with no speed limit.
     Upper,
 }
@@ -55,6 +58,7 @@ impl CameraKind {
             CameraKind::Var => "var".into(),
             CameraKind::Mtr => "mtr".into(),
             CameraKind::MtrNoGhost => "mtr-noghost".into(),
+            CameraKind::MtrNoSearch => "mtr-nosearch".into(),
             CameraKind::Upper => "upper".into(),
         }
     }
@@ -65,6 +69,7 @@ impl CameraKind {
             "var" => CameraKind::Var,
             "mtr" => CameraKind::Mtr,
             "mtr-noghost" => CameraKind::MtrNoGhost,
+            "mtr-nosearch" => CameraKind::MtrNoSearch,
             "upper" => CameraKind::Upper,
             _ => CameraKind::Io(s.strip_prefix("io-")?.parse().ok().filter(|k| *k > 0)?),
         })
@@ -73,7 +78,7 @@ impl CameraKind {
     pub fn is_mtr(&self) -> bool {
         matches!(
             self,
-            CameraKind::Mtr | CameraKind::MtrNoGhost | CameraKind::Upper
+            CameraKind::Mtr | CameraKind::MtrNoGhost | CameraKind::MtrNoSearch | CameraKind::Upper
         )
     }
 }

@@ -111,10 +111,11 @@ impl<'m> MtrCamera<'m> {
             ghosts: kind != CameraKind::MtrNoGhost,
             unlimited_speed: kind == CameraKind::Upper,
             standoff: p.mtr_standoff,
+            search: kind != CameraKind::MtrNoSearch,
         }
     }
 
-    /// A camera of `kind` (`Mtr`, `MtrNoGhost` or `Upper`) starting at `start`.
+    /// A camera of `kind` (`Mtr`, `MtrNoGhost`, `MtrNoSearch` or `Upper`) starting at `start`.
     pub fn new(map: MtrMap<'m>, kind: CameraKind, p: &CameraParams, start: Pose) -> Self {
         let cfg = Self::config(kind, p);
         let planner = Box::new(Planner::new(

@@ -24,13 +24,13 @@
 //! `cargo bench -p mtr-tests --bench planner` (all cases), or with filters:
 //! `cargo bench -p mtr-tests --bench planner -- islands 10` runs the cases
 //! whose map or size is named.
+use core::fmt::Write as _;
 use core::hint::black_box;
 use mtr_runtime::{
     BufPlanner, CameraPose, MtrMap, PlannerConfig, PlannerLayout, StepOutput, TargetObs, View, sees,
 };
 use mtrc::model::CompileParams;
 use mtrc::read::{ReadOptions, read_map};
-use core::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -224,6 +224,7 @@ fn config(map: &MtrMap, standoff: bool) -> PlannerConfig {
         ghosts: true,
         unlimited_speed: false,
         standoff,
+        search: true,
     }
 }
 

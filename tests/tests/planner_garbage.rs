@@ -151,6 +151,7 @@ fn config(r: &mut Rng, cs: f32) -> PlannerConfig {
         ghosts: !r.one_in(3),
         unlimited_speed: r.one_in(6),
         standoff: !r.one_in(3),
+        search: !r.one_in(3),
     }
 }
 
@@ -299,7 +300,14 @@ fn trial<const N: usize, const H: usize>(map: MtrMap, seed: u64, label: &str) ->
             p.current_mtr().is_none(),
             "{at}"
         );
-        assert_eq!(s.0 & !0x1ff, 0, "{at}: unknown flag");
+        assert_eq!(s.0 & !0x7ff, 0, "{at}: unknown flag");
+        if s.contains(Status::SEARCHING) {
+            assert!(used.search, "{at}: searching while disabled");
+            assert_eq!(out.targets, 0, "{at}: searching with targets");
+        }
+        if s.contains(Status::SEARCH_LIMITED) {
+            assert!(s.contains(Status::SEARCHING), "{at}");
+        }
         let vis = out.targets - out.ghosts;
         assert!(vis as usize <= valid.min(N), "{at}");
         if out.ghosts > 0 {

@@ -7,10 +7,11 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 use super::memory::{EMPTY, Work};
+use super::search::{Belief, MtrSet, SEARCH_AFTER, SEARCH_MTRS, SearchInfo, SearchScratch};
 use super::standoff::{GROUP0, Group, LIN0, Lin, Standoff};
 use super::subinterval::best_subinterval;
 use super::{BINS, MAX_NEIGHBOURS, PlannerConfig, SLOTS, Status, StepOutput, TargetObs};
-use crate::camera::{CameraPose, wrap_angle};
+use crate::camera::{CameraPose, sees, wrap_angle};
 use crate::chain::{Direction, solve_chain};
 use crate::ghost::{ghost_radius, place_ghosts};
 use crate::lp::{Lp, LpStatus};
@@ -48,6 +49,7 @@ pub(crate) struct Neighbour {
 enum Scratch<const H: usize> {
     Lp(Lp<H, H>),
     Route(Router),
+    Search(SearchScratch),
 }
 
 impl<const H: usize> Scratch<H> {
@@ -66,18 +68,29 @@ impl<const H: usize> Scratch<H> {
         }
         match self {
             Scratch::Lp(lp) => Some(lp),
-            Scratch::Route(_) => None,
+            _ => None,
         }
     }
 
-    /// The route search, made empty if the LP had the place.
+    /// The route search, made empty if another stage had the place.
     fn router(&mut self) -> Option<&mut Router> {
         if !matches!(self, Scratch::Route(_)) {
             *self = Scratch::Route(Router::zeroed());
         }
         match self {
             Scratch::Route(r) => Some(r),
-            Scratch::Lp(_) => None,
+            _ => None,
+        }
+    }
+
+    /// The searching camera's breadth-first search.
+    fn search(&mut self) -> Option<&mut SearchScratch> {
+        if !matches!(self, Scratch::Search(_)) {
+            *self = Scratch::Search(SearchScratch::zeroed());
+        }
+        match self {
+            Scratch::Search(b) => Some(b),
+            _ => None,
         }
     }
 }
@@ -128,6 +141,11 @@ pub(crate) struct State<'m, const H: usize> {
     grp: [Group; H],
     /// `tan(α/2)` for the stand-off, 0 when it is off or α ≥ π (from `cfg`).
     tan_half: f32,
+    /// Where the group may be while nothing is in view (module `search`).
+    belief: Belief,
+    /// Mean supporting-path length of the map (the belief's spread
+    /// distance). [Unit: world units]
+    mean_len: f32,
 }
 
 impl<'m, const H: usize> State<'m, H> {
@@ -199,6 +217,8 @@ impl<'m, const H: usize> State<'m, H> {
             lin: [LIN0; SLOTS],
             grp: [GROUP0; H],
             tan_half,
+            belief: Belief::NEW,
+            mean_len: mean_path_length(&map),
         }
     }
 
@@ -208,6 +228,20 @@ impl<'m, const H: usize> State<'m, H> {
             Mode::OnPath { mtr, .. } => Some(mtr),
             Mode::Approach(_) => None,
         }
+    }
+
+    /// While searching: the goal MTR and how many MTRs the belief holds.
+    pub(crate) fn search_info(&self) -> Option<SearchInfo> {
+        let b = &self.belief;
+        b.active.then(|| SearchInfo {
+            goal: (b.goal != u32::MAX).then_some(b.goal),
+            possible: b.possible.count(),
+        })
+    }
+
+    /// The MTR is in the search's belief (the group may be there).
+    pub(crate) fn maybe_in(&self, mtr: u32) -> bool {
+        self.belief.active && self.belief.possible.contains(mtr)
     }
 
     /// The current plan: camera positions for this step onward.
@@ -262,6 +296,36 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         }
         self.gather_targets(seen, group_size, &mut status);
         self.predict();
+        let b = &mut self.st.belief;
+        if self.st.n_vis > 0 {
+            *b = Belief::NEW;
+        } else {
+            b.blind = b.blind.saturating_add(1);
+        }
+        if self.st.cfg.search
+            && self.st.n_vis == 0
+            && self.map.mtr_count() > 0
+            && (b.blind >= SEARCH_AFTER || self.st.n == 0)
+        {
+            // Nothing in view for a while: the belief takes over from the
+            // ghosts (whose dead-reckoned anchor it starts from).
+            self.st.n = 0;
+            status.0 &= !Status::GHOSTS_USED.0;
+            status.insert(Status::NO_TARGETS);
+            self.search(&mut status);
+            status.insert(Status::SEARCHING);
+            if self.current_mtr().is_none() {
+                status.insert(Status::OFF_PATH);
+            }
+            return StepOutput {
+                pose: self.st.pose,
+                status,
+                targets: 0,
+                ghosts: 0,
+                score: 0,
+                plan_len: self.st.plan_len as u32,
+            };
+        }
         if self.st.n == 0 {
             status.insert(Status::NO_TARGETS);
         }
@@ -1071,6 +1135,167 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         }
     }
 
+    // ------------------------------------------------------------ search
+
+    /// One blind step of the searching camera (module `super::search`).
+    fn search(&mut self, status: &mut Status) {
+        let map = self.map;
+        let nm = map.mtr_count();
+        let n = nm.min(SEARCH_MTRS as u32);
+        if nm > n {
+            status.insert(Status::SEARCH_LIMITED);
+        }
+        let walk = self.st.cfg.target_speed * self.st.cfg.dt;
+        let anchor = self.st.last_anchor.unwrap_or(self.st.pose.pos);
+        let b = &mut self.st.belief;
+        if !b.active {
+            // 1. Start from the MTRs at the last seen position.
+            b.active = true;
+            b.goal = u32::MAX;
+            b.possible = MtrSet::EMPTY;
+            if let Some(c) = map.cell_at(anchor) {
+                for e in map.entries(c) {
+                    if e.mtr < n {
+                        b.possible.insert(e.mtr);
+                    }
+                }
+            }
+            if b.possible.is_empty() {
+                b.possible.fill(n);
+            }
+            b.walked = walk * b.blind as f32;
+        } else {
+            b.walked += walk;
+        }
+        // 3. What the camera sees now holds no one.
+        self.clear_seen(n);
+        // 2. The group spreads one ring per mean path length walked.
+        let spread_len = self.st.mean_len.max(map.cell_size());
+        let neighbours = |m: u32, f: &mut dyn FnMut(u32)| {
+            for m2 in map.overlapping(m) {
+                f(m2);
+            }
+        };
+        let mut rounds = 0;
+        while self.st.belief.walked >= spread_len && rounds < 64 {
+            self.st.belief.walked -= spread_len;
+            rounds += 1;
+            if let Some(sc) = self.st.scratch.search() {
+                sc.spread(n, &mut self.st.belief.possible, neighbours);
+            }
+        }
+        // 4. Never empty.
+        if self.st.belief.possible.is_empty() {
+            self.st.belief.possible.fill(n);
+            self.clear_seen(n);
+            if self.st.belief.possible.is_empty() {
+                self.st.belief.possible.fill(n);
+            }
+        }
+        // 5. Goal.
+        let cam = self.st.pose.pos;
+        let cost = |m: u32| {
+            let mid = map.path_point(m, 0.5);
+            dist(mid, anchor) + 0.5 * dist(mid, cam)
+        };
+        let mut best: Option<(u32, f32)> = None;
+        for m in 0..n {
+            if self.st.belief.possible.contains(m) {
+                let c = cost(m);
+                if c.is_finite() && best.is_none_or(|b| c < b.1) {
+                    best = Some((m, c));
+                }
+            }
+        }
+        let Some((bm, bc)) = best else {
+            return;
+        };
+        let g = self.st.belief.goal;
+        let goal = if g < n && self.st.belief.possible.contains(g) && !(bc < 0.8 * cost(g)) {
+            g
+        } else {
+            bm
+        };
+        self.st.belief.goal = goal;
+        // 6. Move: next hop over the MTR graph, then the route search.
+        let goal_mid = map.path_point(goal, 0.5);
+        let starts = map
+            .cell_at(cam)
+            .into_iter()
+            .flat_map(|c| map.entries(c))
+            .map(|e| e.mtr);
+        let hop = self
+            .st
+            .scratch
+            .search()
+            .and_then(|sc| sc.next_hop(n, starts, goal, neighbours))
+            .unwrap_or(goal);
+        let target = if hop == goal {
+            goal_mid
+        } else {
+            map.path_point(hop, map.path_param(hop, goal_mid))
+        };
+        let step = self.st.cfg.camera_speed * self.st.cfg.dt;
+        let moved = if self.st.cfg.unlimited_speed {
+            map.cell_at(target)
+                .is_some_and(|c| map.is_free(c))
+                .then_some(target)
+        } else {
+            self.st
+                .scratch
+                .router()
+                .and_then(|r| r.next_waypoint(&map, cam, target))
+                .map(|wp| move_toward(cam, wp, step))
+        };
+        let new = moved.unwrap_or(cam);
+        if dist(new, cam) < 1e-3 * map.cell_size() || dist(new, goal_mid) < map.cell_size() {
+            // Arrived, or no way on from here: this goal is done.
+            self.st.belief.possible.remove(goal);
+        }
+        self.st.pose.pos = new;
+        self.st.mode = Mode::Approach(None);
+        self.st.plan_pts[0] = new;
+        self.st.plan_len = 1;
+        // Look at the goal; sweep once standing on it.
+        let (dx, dy) = (goal_mid[0] - new[0], goal_mid[1] - new[1]);
+        let reach = self.st.cfg.view.r_near.max(map.cell_size());
+        self.st.pose.heading = if dx * dx + dy * dy > reach * reach {
+            libm::atan2f(dy, dx)
+        } else {
+            wrap_angle(self.st.pose.heading + 0.5 * self.st.cfg.view.angle.min(TAU))
+        };
+    }
+
+    /// Clear from the belief every MTR whose path the camera sees (two of
+    /// three points) from its current pose, or whose midpoint it stands on.
+    fn clear_seen(&mut self, n: u32) {
+        let map = self.map;
+        let pose = self.st.pose;
+        let view = self.st.cfg.view;
+        let cs = map.cell_size();
+        for m in 0..n {
+            if !self.st.belief.possible.contains(m) {
+                continue;
+            }
+            let mid = map.path_point(m, 0.5);
+            let d = dist(mid, pose.pos);
+            if d < cs {
+                self.st.belief.possible.remove(m);
+                continue;
+            }
+            if !(d <= view.r_far + 0.5 * map.path_length(m)) {
+                continue;
+            }
+            let k = [0.1f32, 0.5, 0.9]
+                .iter()
+                .filter(|&&s| sees(&map, &pose, &view, map.path_point(m, s)))
+                .count();
+            if k >= 2 {
+                self.st.belief.possible.remove(m);
+            }
+        }
+    }
+
     // ------------------------------------------------------------ heading
 
     #[deny(clippy::indexing_slicing)]
@@ -1130,6 +1355,29 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         let jj = (i + count).saturating_sub(1);
         wrap_angle(0.5 * (ai(i) + at(jj)))
     }
+}
+
+/// Mean supporting-path length over the map's MTRs (1 cell when none).
+fn mean_path_length(map: &MtrMap) -> f32 {
+    let n = map.mtr_count();
+    let mut sum = 0.0f32;
+    let mut k = 0u32;
+    for m in 0..n {
+        let l = map.path_length(m);
+        if l.is_finite() && l > 0.0 {
+            sum += l;
+            k += 1;
+        }
+    }
+    if k > 0 {
+        sum / k as f32
+    } else {
+        map.cell_size()
+    }
+}
+
+fn dist(a: [f32; 2], b: [f32; 2]) -> f32 {
+    libm::sqrtf(sq(a[0] - b[0]) + sq(a[1] - b[1]))
 }
 
 fn move_toward(p: [f32; 2], q: [f32; 2], step: f32) -> [f32; 2] {

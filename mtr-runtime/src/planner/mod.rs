@@ -115,12 +115,14 @@
 
 mod core;
 pub mod memory;
+pub mod search;
 mod standoff;
 mod subinterval;
 
 use self::core::{Core, State};
 pub use self::memory::{BufError, MAX_CAPACITY, MAX_HORIZON, PlannerLayout};
 use self::memory::{Store, Work};
+pub use self::search::SearchInfo;
 use crate::camera::{CameraPose, View};
 use crate::map::MtrMap;
 
@@ -152,6 +154,11 @@ pub struct PlannerConfig {
     /// of the group's width its view cone can hold from there (see the
     /// module overview, step 4), so the camera does not sit in the group.
     pub standoff: bool,
+    /// Search while nothing is in view: after [`search::SEARCH_AFTER`]
+    /// blind steps (at once without ghosts) the camera goes where the group
+    /// most likely is and sweeps what it has not looked at (module
+    /// [`search`]) instead of following dead-reckoned ghosts.
+    pub search: bool,
 }
 
 impl Default for PlannerConfig {
@@ -165,6 +172,7 @@ impl Default for PlannerConfig {
             ghosts: true,
             unlimited_speed: false,
             standoff: true,
+            search: true,
         }
     }
 }
@@ -203,6 +211,11 @@ impl Status {
     pub const INVALID_INPUT: Status = Status(1 << 7);
     /// The LP failed and the exact chain pass gave the plan.
     pub const LP_FALLBACK: Status = Status(1 << 8);
+    /// Nothing was in view: the camera searched (module [`search`]).
+    pub const SEARCHING: Status = Status(1 << 9);
+    /// The map has more MTRs than the search's belief holds
+    /// ([`search::SEARCH_MTRS`]); the rest were not searched.
+    pub const SEARCH_LIMITED: Status = Status(1 << 10);
 
     /// All flags of `other` are set.
     pub const fn contains(self, other: Status) -> bool {
@@ -279,6 +292,18 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
     /// The MTR whose path the camera is on; `None` while off path.
     pub fn current_mtr(&self) -> Option<u32> {
         self.st.current_mtr()
+    }
+
+    /// While the camera searches (nothing in view): its goal and the
+    /// belief's size; `None` otherwise.
+    pub fn search_info(&self) -> Option<SearchInfo> {
+        self.st.search_info()
+    }
+
+    /// The group may be in MTR `mtr` (it is in the search's belief); false
+    /// when not searching.
+    pub fn maybe_in(&self, mtr: u32) -> bool {
+        self.st.maybe_in(mtr)
     }
 
     /// The current plan: camera positions for this step onward (world units).
@@ -363,6 +388,18 @@ impl<'m, 'b> BufPlanner<'m, 'b> {
     /// The MTR whose path the camera is on; `None` while off path.
     pub fn current_mtr(&self) -> Option<u32> {
         self.st.current_mtr()
+    }
+
+    /// While the camera searches (nothing in view): its goal and the
+    /// belief's size; `None` otherwise.
+    pub fn search_info(&self) -> Option<SearchInfo> {
+        self.st.search_info()
+    }
+
+    /// The group may be in MTR `mtr` (it is in the search's belief); false
+    /// when not searching.
+    pub fn maybe_in(&self, mtr: u32) -> bool {
+        self.st.maybe_in(mtr)
     }
 
     /// The current plan: camera positions for this step onward (world units).

@@ -48,7 +48,7 @@ pub struct Args {
     /// Maps to use instead of the experiment's default list (map files or .mtr files).
     #[arg(long = "map")]
     pub maps: Vec<PathBuf>,
-    /// Only these cameras (comma separated: reactive,io-25,io-50,var,mtr,mtr-noghost,upper).
+    /// Only these cameras (comma separated: reactive,io-25,io-50,var,mtr,mtr-noghost,mtr-nosearch,upper).
     #[arg(long, value_delimiter = ',')]
     pub cameras: Vec<String>,
     /// Worker threads (default: all cores). Results do not depend on it, timings do.

@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 pub struct Args {
     /// The map: a map file (compiled on the fly) or a `.mtr` file.
     pub map: PathBuf,
-    /// Camera: reactive, io-25, io-50, var, mtr, mtr-noghost or upper.
+    /// Camera: reactive, io-25, io-50, var, mtr, mtr-noghost, mtr-nosearch or upper.
     #[arg(long, default_value = "mtr")]
     pub camera: String,
     /// Steps to simulate.

@@ -149,6 +149,7 @@ pub fn config() -> PlannerConfig {
         ghosts: true,
         unlimited_speed: false,
         standoff: true,
+        search: true,
     }
 }
 
