@@ -193,11 +193,7 @@ fn without_the_search_the_ring_stays_blind_longer() {
 fn fork_rows() -> Vec<String> {
     let (w, h) = (50usize, 15usize);
     let mut g = vec![vec!['#'; w]; h];
-    let mut carve = |r: usize, c0: usize, c1: usize| {
-        for c in c0..c1 {
-            g[r][c] = '.';
-        }
-    };
+    let mut carve = |r: usize, c0: usize, c1: usize| g[r][c0..c1].fill('.');
     for r in 6..9 {
         carve(r, 1, 33);
     }
