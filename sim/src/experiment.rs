@@ -40,13 +40,15 @@ pub enum CameraKind {
 }
 
 impl CameraKind {
-    /// Every camera of Fig. 6, in table order.
-    pub const ALL: [CameraKind; 7] = [
+    /// Every camera of Fig. 6 (and `mtr-nosearch`, to show what the search
+    /// adds), in table order.
+    pub const ALL: [CameraKind; 8] = [
         CameraKind::Reactive,
         CameraKind::Io(25),
         CameraKind::Io(50),
         CameraKind::Var,
         CameraKind::MtrNoGhost,
+        CameraKind::MtrNoSearch,
         CameraKind::Mtr,
         CameraKind::Upper,
     ];
