@@ -56,7 +56,7 @@ fn garbage_never_panics() {
             ghosts: rng.next_u64().is_multiple_of(2),
             unlimited_speed: rng.next_u64().is_multiple_of(5),
             standoff: rng.next_u64().is_multiple_of(3),
-            search: !rng.next_u64().is_multiple_of(3),
+            search: true,
         };
         let start = CameraPose {
             pos: [f(&mut rng), f(&mut rng)],

@@ -933,7 +933,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                     &mut self.st.bins,
                 ) {
                     let goal = 0.5 * (lo + hi);
-                    let x = x0 + (goal - x0).clamp(-d, d);
+                    // max/min, not clamp: no panic path (clamp asserts its bounds).
+                    let x = x0 + (goal - x0).max(-d).min(d);
                     self.st.mode = Mode::OnPath { mtr, x };
                     self.st.pose.pos = self.map.path_point(mtr, x);
                 }

@@ -36,8 +36,8 @@ pub(crate) fn best_subinterval(
     let b = BINS as f32;
     // Only the bins whose centres lie in the window can be chosen: clear
     // and scan just those (the window is a few cells wide at camera speed).
-    let jlo = libm::floorf(wlo * b - 0.5).clamp(0.0, b - 1.0) as usize;
-    let jhi = libm::ceilf(whi * b - 0.5).clamp(0.0, b - 1.0) as usize;
+    let jlo = libm::floorf(wlo * b - 0.5).max(0.0).min(b - 1.0) as usize;
+    let jhi = libm::ceilf(whi * b - 0.5).max(0.0).min(b - 1.0) as usize;
     bins[jlo..=jhi + 1].fill(0);
     let mut any = false;
     for &[s, t] in iv {
@@ -57,6 +57,15 @@ pub(crate) fn best_subinterval(
     if !any {
         return None;
     }
+    // The most targets any bin in the window holds: no weighted score can
+    // exceed it (the weight is at most 1).
+    let mut run = 0;
+    let mut top = 0;
+    for j in jlo..=jhi {
+        run += bins[j];
+        top = top.max(run);
+    }
+    let top = top as f32;
     let mut run = 0;
     let mut best: Option<(usize, f32, f32, f32)> = None;
     for j in jlo..=jhi {
@@ -64,12 +73,18 @@ pub(crate) fn best_subinterval(
         if run <= 0 {
             continue;
         }
-        // The weight is at most 1: a bin whose raw count is below the best
-        // weighted score cannot win (nor tie), so its weight is not needed.
+        // A bin whose raw count is below the best weighted score cannot win
+        // nor tie, so its weight is not needed.
         if best.is_some_and(|bb| (run as f32) < bb.1) {
             continue;
         }
         let c = (j as f32 + 0.5) / b;
+        // Once the best reaches the ceiling, a later bin can only tie, and
+        // a tie needs a smaller offset: past `prev` and farther from it than
+        // the best, no later bin can.
+        if best.is_some_and(|bb| bb.1 >= top && c > prev && c - prev > bb.2) {
+            break;
+        }
         let w = so.weight(c);
         let score = run as f32 * w;
         let off = (c - prev).abs();
