@@ -144,7 +144,7 @@ int run(const char *path, long frames) {
     std::array<MtrTarget, kGroup> group{};
     group.fill(MtrTarget{c0.x, c0.y, 0.0f, 0.0f});
     MtrPose pose{c0.x, c0.y, 0.0f};
-    Camera camera(map, cfg, pose, 16);
+    Camera camera(map, cfg, pose, 256);  // 256 targets: the same poses as 16 for this group
 
     float s = 0.0f, dir = 1.0f;
     std::vector<MtrTarget> seen;

@@ -24,7 +24,7 @@
 /**
  * Most targets (visible + ghosts) a planner can be created for.
  */
-#define MTR_MAX_CAPACITY 256
+#define MTR_MAX_CAPACITY 4096
 
 /**
  * Most steps a planner can plan ahead.

@@ -4,10 +4,11 @@
 //! and debugging (pose, plan, ghosts, all targets, current MTR, config).
 //!
 //! The caller's buffer holds, from its start: a [`Slot`] (a marker, the
-//! capacity, the runtime's planner) and, after it, a scratch array of
-//! `capacity` target observations that `mtr_planner_step` converts the
-//! caller's [`MtrTarget`]s into. Nothing else is touched; nothing is
-//! allocated.
+//! capacity, the map, the runtime's [`BufPlanner`], a few KiB), then the
+//! planner's work memory (`mtr_runtime::PlannerLayout`: its per-target and
+//! per-step tables), then a scratch array of `capacity` target
+//! observations that `mtr_planner_step` converts the caller's
+//! [`MtrTarget`]s into. Nothing else is touched; nothing is allocated.
 //!
 //! Before anything changes, `mtr_planner_step` checks every pointer, that
 //! every number is finite and that the group size is at least the number of
@@ -24,18 +25,17 @@ use crate::types::{
 };
 use core::ffi::c_void;
 use core::mem::{align_of, size_of};
-use mtr_runtime::{Planner, PlannerConfig, TargetObs};
+use mtr_runtime::{BufError, BufPlanner, PlannerConfig, PlannerLayout, TargetObs};
 
 /// Most targets (visible + ghosts) a planner can be created for.
-pub const MTR_MAX_CAPACITY: u32 = 256;
+pub const MTR_MAX_CAPACITY: u32 = 4096;
 /// Most steps a planner can plan ahead.
 pub const MTR_MAX_HORIZON: u32 = 20;
 
-const CAP: usize = MTR_MAX_CAPACITY as usize;
-const HOR: usize = MTR_MAX_HORIZON as usize;
-
-/// The runtime planner this ABI runs.
-type Inner = Planner<'static, CAP, HOR>;
+const _: () = {
+    assert!(MTR_MAX_CAPACITY as usize == mtr_runtime::MAX_CAPACITY);
+    assert!(MTR_MAX_HORIZON as usize == mtr_runtime::MAX_HORIZON);
+};
 
 /// The front of a planner buffer.
 #[repr(C)]
@@ -43,27 +43,57 @@ struct Slot {
     magic: u64,
     /// Targets the caller asked for. [Unit: targets, 1..=MTR_MAX_CAPACITY]
     capacity: usize,
+    /// Byte offset of the scratch observations from the buffer's start. [Unit: bytes]
+    scratch_at: usize,
     /// The map the planner was made for (its lookups drop off-map targets).
     map: mtr_runtime::MtrMap<'static>,
-    planner: Inner,
+    /// The planner; its tables are the buffer's work region, after this slot.
+    planner: BufPlanner<'static, 'static>,
 }
 
 /// Marks a buffer filled by `mtr_planner_create` ("MTRPLN" + layout version).
-const PLANNER_MAGIC: u64 = 0x4d54_5250_4c4e_0001;
+const PLANNER_MAGIC: u64 = 0x4d54_5250_4c4e_0002;
 
-/// Byte offset of the scratch observations: after the slot, aligned for them.
-const SCRATCH_AT: usize = size_of::<Slot>().next_multiple_of(align_of::<TargetObs>());
+/// Where the parts of a planner buffer lie. [Unit: bytes from its start]
+#[derive(Clone, Copy, Debug)]
+struct Parts {
+    /// The whole buffer.
+    total: MtrPlannerLayout,
+    /// The runtime's work memory: offset and layout.
+    work_at: usize,
+    work: PlannerLayout,
+    /// The scratch array of `capacity` observations.
+    scratch_at: usize,
+}
 
-/// The layout for `capacity` targets and `horizon` steps; `None` when out of range.
-fn layout(capacity: u32, horizon: u32) -> Option<MtrPlannerLayout> {
-    if !(1..=MTR_MAX_CAPACITY).contains(&capacity) || !(1..=MTR_MAX_HORIZON).contains(&horizon) {
+/// The parts for `capacity` targets and `horizon` steps; `None` when out of range.
+fn parts(capacity: u32, horizon: u32) -> Option<Parts> {
+    if !(1..=MTR_MAX_HORIZON).contains(&horizon) {
         return None;
     }
+    let work = PlannerLayout::new(capacity as usize, horizon as usize)?;
+    let work_at = size_of::<Slot>().checked_next_multiple_of(work.align)?;
+    let scratch_at = work_at
+        .checked_add(work.bytes)?
+        .checked_next_multiple_of(align_of::<TargetObs>())?;
     let scratch = (capacity as usize).checked_mul(size_of::<TargetObs>())?;
-    Some(MtrPlannerLayout {
-        bytes: SCRATCH_AT.checked_add(scratch)?,
-        align: align_of::<Slot>(),
+    Some(Parts {
+        total: MtrPlannerLayout {
+            bytes: scratch_at.checked_add(scratch)?,
+            align: align_of::<Slot>().max(work.align),
+        },
+        work_at,
+        work,
+        scratch_at,
     })
+}
+
+fn buf_error(e: BufError) -> MtrError {
+    match e {
+        BufError::BadCapacity => MtrError::BadCapacity,
+        BufError::TooSmall { .. } => MtrError::BufferTooSmall,
+        BufError::Misaligned { .. } => MtrError::Misaligned,
+    }
 }
 
 /// The memory a planner for `capacity` targets (visible + ghosts,
@@ -78,11 +108,11 @@ pub unsafe extern "C" fn mtr_planner_layout(
     horizon: u32,
     out: *mut MtrPlannerLayout,
 ) -> MtrError {
-    let Some(l) = layout(capacity, horizon) else {
+    let Some(p) = parts(capacity, horizon) else {
         return MtrError::BadCapacity;
     };
     // SAFETY: forwarded contract.
-    unsafe { check::put(out, l) }
+    unsafe { check::put(out, p.total) }
 }
 
 /// The runtime's default configuration (90° cone, range 20, horizon 20,
@@ -129,27 +159,41 @@ pub unsafe extern "C" fn mtr_planner_create(
     if !(cfg.is_finite() && start.is_finite()) {
         return MtrError::NotFinite;
     }
-    let Some(l) = layout(capacity, cfg.horizon) else {
+    let Some(p) = parts(capacity, cfg.horizon) else {
         return MtrError::BadCapacity;
     };
     if mem.is_null() {
         return MtrError::NullPointer;
     }
-    if !(mem as usize).is_multiple_of(l.align) {
+    if !(mem as usize).is_multiple_of(p.total.align) {
         return MtrError::Misaligned;
     }
-    if mem_len < l.bytes {
+    if mem_len < p.total.bytes {
         return MtrError::BufferTooSmall;
     }
+    let base = mem.cast::<u8>();
+    // SAFETY: `work_at + work.bytes ≤ total.bytes ≤ mem_len` (by `parts`
+    // and the check above), so the region lies inside the caller's buffer,
+    // after the Slot and before the scratch: nothing else refers to it. The
+    // 'static lifetime stands for the caller's promise to keep the buffer
+    // for as long as the planner is used.
+    let work: &'static mut [u8] =
+        unsafe { core::slice::from_raw_parts_mut(base.add(p.work_at), p.work.bytes) };
+    let planner = match BufPlanner::new(m, cfg.to_rt(), start.to_rt(), capacity as usize, work) {
+        Ok(b) => b,
+        Err(e) => return buf_error(e),
+    };
     let slot = Slot {
         magic: PLANNER_MAGIC,
         capacity: capacity as usize,
+        scratch_at: p.scratch_at,
         map: m,
-        planner: Inner::new(m, cfg.to_rt(), start.to_rt()),
+        planner,
     };
-    // SAFETY: `mem` is non-NULL, aligned for Slot and at least
-    // `l.bytes ≥ size_of::<Slot>()` bytes long (checked), writable (contract).
-    unsafe { mem.cast::<Slot>().write(slot) };
+    // SAFETY: `mem` is non-NULL, aligned for Slot (total.align ≥ its
+    // alignment) and at least `total.bytes ≥ size_of::<Slot>()` bytes long
+    // (checked), writable (contract).
+    unsafe { base.cast::<Slot>().write(slot) };
     // SAFETY: `out` checked non-NULL and aligned; writable (contract).
     unsafe { out.write(mem.cast::<MtrPlanner>()) };
     MtrError::Ok
@@ -206,10 +250,12 @@ pub unsafe extern "C" fn mtr_planner_step(
     // the planner exclusively for this call.
     let slot = unsafe { &mut *s };
     let capacity = slot.capacity;
-    // SAFETY: the buffer is at least `layout(capacity, ..).bytes` long, so
-    // `SCRATCH_AT` is inside it and aligned for TargetObs (Slot's alignment
-    // is at least TargetObs's, and SCRATCH_AT is a multiple of it).
-    let scratch = unsafe { s.cast::<u8>().add(SCRATCH_AT).cast::<TargetObs>() };
+    // SAFETY: the buffer is `parts(capacity, ..).total.bytes` long, so the
+    // scratch array of `capacity` observations at `scratch_at` lies inside
+    // it, aligned for TargetObs (the buffer's alignment is at least
+    // TargetObs's and `scratch_at` is a multiple of it), after the work
+    // region.
+    let scratch = unsafe { s.cast::<u8>().add(slot.scratch_at).cast::<TargetObs>() };
     // The runtime's own rule (non-finite was refused above): off-map
     // observations are dropped, the first `capacity` valid ones are kept.
     let mut flags = 0u32;
@@ -229,7 +275,8 @@ pub unsafe extern "C" fn mtr_planner_step(
         k = k.saturating_add(1);
     }
     // SAFETY: the first `k` scratch slots were written just above; the
-    // scratch lies after the Slot, so it does not overlap `slot`.
+    // scratch lies after the Slot and the work region, so it overlaps
+    // neither.
     let obs = unsafe { core::slice::from_raw_parts(scratch.cast_const(), k) };
     let o = slot.planner.step(obs, group_size);
     let r = MtrStepOutput {

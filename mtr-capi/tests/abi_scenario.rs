@@ -191,7 +191,7 @@ fn abi_scenario_is_bit_identical_to_the_runtime() {
             .any(|p| (f32::from_bits(p[0]) - first).abs() > 10.0),
         "camera hardly moves"
     );
-    for capacity in [16, MTR_MAX_CAPACITY] {
+    for capacity in [8, 16, 256, MTR_MAX_CAPACITY] {
         let abi = abi_poses(&bytes, 300, capacity);
         for (f, (a, n)) in abi.iter().zip(&native).enumerate() {
             assert_eq!(
