@@ -146,7 +146,8 @@ pub unsafe extern "C" fn mtr_map_info(map: *const MtrMap, out: *mut MtrMapInfo) 
 }
 
 fn cell_ok(m: &RtMap, cell: u32) -> Result<(), MtrError> {
-    let cells = u64::from(m.width()) * u64::from(m.height());
+    // Both factors are below 2^32, so the product fits a u64.
+    let cells = u64::from(m.width()).saturating_mul(u64::from(m.height()));
     if u64::from(cell) < cells {
         Ok(())
     } else {

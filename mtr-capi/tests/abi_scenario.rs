@@ -26,7 +26,7 @@ fn abi_poses(bytes: &[u8], frames: u32, capacity: u32) -> Vec<[u32; 3]> {
     let mut layout = MtrPlannerLayout::default();
     unsafe {
         assert_eq!(
-            mtr_map_load(bytes.as_ptr(), bytes.len(), &mut map, std::ptr::null_mut()),
+            mtr_map_load(bytes.as_ptr(), bytes.len(), &mut map, core::ptr::null_mut()),
             MtrError::Ok
         );
         assert_eq!(mtr_map_info(&map, &mut info), MtrError::Ok);
@@ -90,7 +90,7 @@ fn abi_poses(bytes: &[u8], frames: u32, capacity: u32) -> Vec<[u32; 3]> {
     };
     unsafe { assert_eq!(mtr_planner_layout(capacity, 20, &mut layout), MtrError::Ok) };
     let mut mem = buffer(layout.bytes);
-    let mut planner: *mut MtrPlanner = std::ptr::null_mut();
+    let mut planner: *mut MtrPlanner = core::ptr::null_mut();
     unsafe {
         assert_eq!(
             mtr_planner_create(
@@ -212,7 +212,7 @@ fn lookups_agree_with_the_runtime_on_every_cell() {
     };
     unsafe {
         assert_eq!(
-            mtr_map_load(bytes.as_ptr(), bytes.len(), &mut map, std::ptr::null_mut()),
+            mtr_map_load(bytes.as_ptr(), bytes.len(), &mut map, core::ptr::null_mut()),
             MtrError::Ok
         )
     };
