@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# WebAssembly and the viewer:
+#  1. build the C ABI for wasm32-unknown-unknown and the viewer's files
+#     (bash web/build.sh) and print the .wasm size, raw and after
+#     `wasm-opt -Oz` (binaryen);
+#  2. determinism across x86-64, wasm32 and Cortex-M4F: the golden scenario
+#     (mtr_runtime::scenario) run by the WebAssembly build under node, both
+#     raw and wasm-opt'd, prints poses byte-identical to the native runtime
+#     on tests/golden/bars.mtr and on the firmware's map, and the native
+#     digest on the firmware's map equals the one the firmware check
+#     (.ci/firmware.sh, QEMU mps2-an386) verifies on the Cortex-M4F;
+#  3. the viewer in headless Chromium (web/test/browser.mjs): no console
+#     errors, the page's golden poses equal the native ones, the live
+#     simulation runs; screenshot in target/web/viewer.png.
+# Installs what it needs: the wasm32 target (rustup), chromium, binaryen,
+# nodejs/npm (apt), playwright-core (npm ci in web/test).
+# Time: ~1.5 min (wasm build ~50 s, browser ~10 s).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+apt_install() {
+  if [ "$(id -u)" = 0 ]; then apt-get update -qq && apt-get install -y --no-install-recommends "$@";
+  else sudo apt-get update -qq && sudo apt-get install -y --no-install-recommends "$@"; fi
+}
+need=()
+command -v chromium >/dev/null || need+=(chromium)
+command -v wasm-opt >/dev/null || need+=(binaryen)
+command -v node >/dev/null || need+=(nodejs)
+command -v npm >/dev/null || need+=(npm)
+[ ${#need[@]} -eq 0 ] || apt_install "${need[@]}"
+rustup target add wasm32-unknown-unknown >/dev/null
+
+out=target/web
+mkdir -p "$out"
+
+echo "-- build"
+bash web/build.sh
+wasm=web/pkg/mtr_capi.wasm
+wasm-opt -Oz --enable-bulk-memory --enable-sign-ext --enable-nontrapping-float-to-int \
+  --enable-mutable-globals "$wasm" -o "$out/mtr_capi.opt.wasm"
+echo "   mtr_capi.wasm: $(stat -c %s "$wasm") bytes raw, $(stat -c %s "$out/mtr_capi.opt.wasm") bytes after wasm-opt -Oz (goal: 65536)"
+imports=$(node -e 'const m=new WebAssembly.Module(require("fs").readFileSync(process.argv[1])); console.log(WebAssembly.Module.imports(m).length)' "$wasm")
+[ "$imports" = 0 ] || { echo "error: the .wasm imports $imports functions (it must need nothing from its host)"; exit 1; }
+
+echo "-- determinism: x86-64 (native) = wasm32 (node, raw and wasm-opt'd) = Cortex-M4F (firmware digest)"
+for m in tests/golden/bars.mtr firmware/data/map.mtr; do
+  cargo run --release -q -p mtr-capi --example golden_poses -- "$m" 300 > "$out/native.txt"
+  for w in "$wasm" "$out/mtr_capi.opt.wasm"; do
+    node web/test/golden-node.mjs "$w" "$m" 300 > "$out/wasm.txt"
+    cmp "$out/native.txt" "$out/wasm.txt" || { echo "error: $w: poses on $m differ from x86-64"; exit 1; }
+  done
+  echo "   $m: 300 poses bit-identical"
+done
+digest=$(cargo run --release -q -p mtr-capi --example golden_poses -- firmware/data/map.mtr 300 --digest)
+grep -q "DIGEST: u32 = 0x$digest;" firmware/src/checks/planner_expected.rs \
+  || { echo "error: native digest $digest is not the firmware check's (firmware/src/checks/planner_expected.rs)"; exit 1; }
+echo "   digest $digest = the digest the firmware check verifies on the Cortex-M4F"
+
+echo "-- viewer in headless Chromium"
+cargo run --release -q -p mtr-capi --example golden_poses -- tests/golden/bars.mtr 300 > "$out/native.txt"
+(cd web/test && npm ci --no-audit --no-fund --silent)
+node web/test/browser.mjs "$out/native.txt" "$out/viewer.png"
