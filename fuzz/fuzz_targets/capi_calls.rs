@@ -273,13 +273,16 @@ fuzz_target!(|data: &[u8]| {
                 13 => {
                     let mut n = usize::MAX;
                     let cap = b.count().min(4096 / 8 - 1);
-                    let e = match b.u8() % 3 {
+                    let which = b.u8() % 3;
+                    let e = match which {
                         0 => mtr_planner_plan(planner, out.ptr().cast(), cap, &mut n),
                         1 => mtr_planner_ghosts(planner, out.ptr().cast(), cap, &mut n),
                         _ => mtr_planner_targets(planner, out.ptr().cast(), cap, &mut n),
                     };
                     if e == MtrError::Ok {
-                        assert!(n <= cap_made as usize);
+                        // The plan is bounded by the horizon, targets and ghosts by the capacity.
+                        let bound = if which == 0 { MTR_MAX_HORIZON } else { cap_made };
+                        assert!(n <= bound as usize);
                         let pts = out.ptr().cast::<MtrVec2>();
                         for k in 0..n.min(cap) {
                             let p = pts.add(k).read();
