@@ -81,14 +81,18 @@ const wy = (py) => (canvas.height - view.oy - py) / view.scale + state.map.origi
 // ---- map loading -----------------------------------------------------------
 async function openMap(bytes, name) {
   const mtr = state.mtr;
-  mtr.releaseAll();
-  let map;
+  // Validate above everything in use, so a refused file leaves the running
+  // map and camera as they were; then load it again at the bottom.
+  const mark = mtr.arena.mark();
   try {
-    map = mtr.loadMap(bytes);
+    mtr.loadMap(bytes);
   } catch (e) {
+    mtr.arena.release(mark);
     showError(`${name}: ${e.message}`);
     return false;
   }
+  mtr.releaseAll();
+  const map = mtr.loadMap(bytes);
   $('error').hidden = true;
   state.map = map;
   state.mapName = name;
@@ -506,6 +510,7 @@ async function main() {
     for (let i = 0; i < frames; i++) tick();
     state.running = false;
     $('run').textContent = 'run';
+    state.stepMs.length = 0; // the batch above is not a live frame
   }
   state.ready = true;
   requestAnimationFrame(loop);

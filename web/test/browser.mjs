@@ -169,6 +169,36 @@ try {
   if (!/MTR \d+: sees/.test(inspect)) failures.push(`hovering a cell of an MTR shows no interval: '${inspect}'`);
   await page.screenshot({ path: shotPath });
   console.log(`screenshot: ${shotPath}`);
+
+  // 5. The other cameras and the other bundled maps run too.
+  const frameNow = () => page.evaluate(() => window.mtrApp.frame);
+  const poseOk = () => page.evaluate(() => Number.isFinite(window.mtrApp.pose.x + window.mtrApp.pose.y + window.mtrApp.pose.heading));
+  for (const cam of ['mtr-noghost', 'reactive', 'mtr']) {
+    await page.selectOption('#camera', cam);
+    const f0 = await frameNow();
+    for (let i = 0; i < 20; i++) await page.click('#step');
+    if ((await frameNow()) !== f0 + 20 || !(await poseOk())) failures.push(`camera ${cam}: steps did not run`);
+  }
+  const names = await page.evaluate(() => [...document.querySelectorAll('#map option')].map((o) => o.value));
+  for (const name of names) {
+    await page.selectOption('#map', name);
+    await page.waitForFunction((n) => window.mtrApp.mapName === `${n}.mtr`, name);
+    for (let i = 0; i < 10; i++) await page.click('#step');
+    if ((await frameNow()) !== 10 || !(await poseOk())) failures.push(`map ${name}: steps did not run`);
+  }
+  console.log(`cameras mtr-noghost, reactive, mtr and maps ${names.join(', ')}: ok`);
+
+  // 6. Opening a file: a damaged one is refused with a message, a good one opens.
+  const good = readFileSync(join(root, 'maps', 'disc.mtr'));
+  const damaged = Buffer.from(good);
+  damaged[damaged.length >> 1] ^= 0x40;
+  await page.setInputFiles('#file', { name: 'damaged.mtr', mimeType: 'application/octet-stream', buffer: damaged });
+  await page.waitForFunction(() => !document.getElementById('error').hidden);
+  const msg = await page.evaluate(() => document.getElementById('error').textContent);
+  if (!/damaged\.mtr: not a valid \.mtr file: byte \d+: checksum mismatch/.test(msg)) failures.push(`damaged file: unexpected message '${msg}'`);
+  await page.setInputFiles('#file', { name: 'mine.mtr', mimeType: 'application/octet-stream', buffer: good });
+  await page.waitForFunction(() => window.mtrApp.mapName === 'mine.mtr' && document.getElementById('error').hidden);
+  console.log(`file input: damaged file refused ('${msg}'), good file opened`);
 } catch (e) {
   failures.push(`test error: ${e.stack || e}`);
 } finally {
