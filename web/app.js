@@ -156,6 +156,7 @@ function config() {
     ghosts: state.cameraKind !== 'mtr-noghost',
     unlimited_speed: false,
     standoff: true,
+    search: true,
   };
 }
 
@@ -304,8 +305,20 @@ function draw() {
   ctx.closePath();
   ctx.fill();
 
-  // Plan and ghosts (MTR cameras).
+  // Plan and ghosts (MTR cameras); while searching, the paths of the MTRs
+  // the group may be in, and the one the camera heads for.
   if (state.camera instanceof Planner) {
+    const search = state.camera.search();
+    if (search) {
+      ctx.strokeStyle = 'rgba(200, 40, 120, 0.55)';
+      ctx.lineWidth = 3;
+      for (let m = 0; m < map.mtrCount; m++) if (state.camera.maybeIn(m)) polyline(ctx, state.paths[m]);
+      if (search.goal !== NONE) {
+        ctx.strokeStyle = 'rgba(200, 40, 120, 0.95)';
+        ctx.lineWidth = 6;
+        polyline(ctx, state.paths[search.goal]);
+      }
+    }
     const plan = state.camera.plan();
     if (plan.length >= 2) {
       ctx.strokeStyle = '#e0301e';
@@ -376,17 +389,21 @@ function showStats(entries, sel) {
   $('s-frame').textContent = String(state.frame);
   $('s-vis').textContent = state.frame ? `${state.seenCount} / ${n} (${((100 * state.seenCount) / n).toFixed(0)} %)` : '–';
   $('s-mean').textContent = state.frame ? `${((100 * state.visSum) / state.frame).toFixed(1)} %` : '–';
-  $('s-step').textContent = `${median(state.stepMs).toFixed(2)} ms (median)`;
-  $('s-draw').textContent = `${median(state.drawMs).toFixed(2)} ms (median)`;
+  const ms = (a) => (a.length ? `${median(a).toFixed(2)} ms (median)` : '–');
+  $('s-step').textContent = ms(state.stepMs);
+  $('s-draw').textContent = ms(state.drawMs);
   const st = state.frameStamps;
   $('s-fps').textContent = st.length > 10 ? `${((1000 * (st.length - 1)) / (st[st.length - 1] - st[0])).toFixed(0)} fps` : '–';
   if (state.camera instanceof Planner) {
     const m = state.camera.currentMtr();
     $('s-mtr').textContent = m === NONE ? 'off path' : String(m);
     $('s-ghosts').textContent = state.last ? String(state.last.ghosts) : '–';
+    const se = state.camera.search();
+    $('s-search').textContent = se ? `heading for MTR ${se.goal === NONE ? '–' : se.goal}, group in ${se.possible} MTRs` : 'not searching';
   } else {
     $('s-mtr').textContent = 'reactive (no MTR)';
     $('s-ghosts').textContent = '–';
+    $('s-search').textContent = '–';
   }
   const s = state.last ? state.last.status : 0;
   $('s-status').textContent = FLAGS.filter(([, b]) => s & b).map(([k]) => k.toLowerCase()).join(', ') || 'ok';

@@ -45,6 +45,8 @@ export const STATUS = {
   GHOSTS_USED: 64,
   INVALID_INPUT: 128,
   LP_FALLBACK: 256,
+  SEARCHING: 512,
+  SEARCH_LIMITED: 1024,
 };
 export const NONE = 0xffffffff;
 
@@ -138,6 +140,7 @@ export class Mtr {
     dv.setUint8(at + 28, c.ghosts ? 1 : 0);
     dv.setUint8(at + 29, c.unlimited_speed ? 1 : 0);
     dv.setUint8(at + 30, c.standoff ? 1 : 0);
+    dv.setUint8(at + 31, c.search ? 1 : 0);
   }
   readConfig(at) {
     const dv = this.dv;
@@ -150,6 +153,7 @@ export class Mtr {
       ghosts: dv.getUint8(at + 28) !== 0,
       unlimited_speed: dv.getUint8(at + 29) !== 0,
       standoff: dv.getUint8(at + 30) !== 0,
+      search: dv.getUint8(at + 31) !== 0,
     };
   }
   defaultConfig() {
@@ -316,6 +320,19 @@ export class Planner {
   /** The ghosts of the last step as a Float32Array [x0, y0, ...]. */
   ghosts() {
     return this.list(this.mtr.x.mtr_planner_ghosts, 'mtr_planner_ghosts');
+  }
+  /** While searching: {goal, possible} (goal NONE when none); null otherwise. */
+  search() {
+    const m = this.mtr;
+    m.check(m.x.mtr_planner_search(this.at, m.s('u32'), m.s('n')), 'mtr_planner_search');
+    const goal = m.dv.getUint32(m.s('u32'), true), possible = m.dv.getUint32(m.s('n'), true);
+    return possible === NONE ? null : { goal, possible };
+  }
+  /** The search believes the group may be in MTR `mtr`. */
+  maybeIn(mtr) {
+    const m = this.mtr;
+    m.check(m.x.mtr_planner_maybe_in(this.at, mtr, m.s('u32')), 'mtr_planner_maybe_in');
+    return m.dv.getUint8(m.s('u32')) !== 0;
   }
   currentMtr() {
     const m = this.mtr;

@@ -40,6 +40,7 @@ export function goldenLines(mtr, bytes, frames) {
     ghosts: true,
     unlimited_speed: false,
     standoff: true,
+    search: true,
   };
   const len = map.mtrCount > 0 ? map.pathLength(0) : 0;
   const hasPath = map.mtrCount > 0 && len > 0;

@@ -227,6 +227,7 @@ fuzz_target!(|data: &[u8]| {
                     cfg.ghosts = b.u8();
                     cfg.unlimited_speed = b.u8() % 4;
                     cfg.standoff = b.u8();
+                    cfg.search = b.u8() % 4;
                     let start = MtrPose { x: b.f(0), y: b.f(1), heading: b.f(2) };
                     let mut l = MtrPlannerLayout::default();
                     let le = mtr_planner_layout(cap, cfg.horizon, &mut l);

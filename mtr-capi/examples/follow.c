@@ -126,6 +126,7 @@ int main(int argc, char **argv) {
     cfg.ghosts = 1;
     cfg.unlimited_speed = 0;
     cfg.standoff = 1;
+    cfg.search = 1;
 
     if (info.mtr_count > 0) ok(mtr_path_length(&map, 0, &path_len), "mtr_path_length");
     has_path = info.mtr_count > 0 && path_len > 0.0f;

@@ -122,6 +122,7 @@ int run(const char *path, long frames) {
     cfg.ghosts = 1;
     cfg.unlimited_speed = 0;
     cfg.standoff = 1;
+    cfg.search = 1;
 
     float len = 0.0f;
     if (info.mtr_count > 0) check(mtr_path_length(map.get(), 0, &len), "mtr_path_length");

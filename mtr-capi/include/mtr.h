@@ -83,6 +83,16 @@
 #define MTR_STATUS_LP_FALLBACK (1 << 8)
 
 /**
+ * Status flag: nobody in view; the camera is searching (see `mtr_planner_search`).
+ */
+#define MTR_STATUS_SEARCHING (1 << 9)
+
+/**
+ * Status flag: the map has more MTRs than the search tracks; the rest were not searched.
+ */
+#define MTR_STATUS_SEARCH_LIMITED (1 << 10)
+
+/**
  * Words (uint64_t) in an `MtrMap` handle.
  */
 #define MTR_MAP_WORDS 64
@@ -347,6 +357,12 @@ typedef struct MtrPlannerConfig {
    * Non-zero: keep a stand-off distance so the cone holds the group.
    */
   uint8_t standoff;
+  /**
+   * Non-zero: search while nobody is in view (head where the group most
+   * likely is and sweep what has not been looked at) instead of
+   * following dead-reckoned ghosts.
+   */
+  uint8_t search;
 } MtrPlannerConfig;
 
 /**
@@ -638,6 +654,27 @@ enum MtrError mtr_planner_config(const struct MtrPlanner *planner, struct MtrPla
  * `planner` from `mtr_planner_create`; `out` writable.
  */
 enum MtrError mtr_planner_current_mtr(const struct MtrPlanner *planner, uint32_t *out);
+
+/**
+ * While searching: `*goal` = the MTR the camera is heading for
+ * (`MTR_NONE` when none) and `*possible` = how many MTRs the group may be
+ * in; both `MTR_NONE` when the camera is not searching.
+ *
+ * # Safety
+ * `planner` from `mtr_planner_create`; `goal`, `possible` writable.
+ */
+enum MtrError mtr_planner_search(const struct MtrPlanner *planner,
+                                 uint32_t *goal,
+                                 uint32_t *possible);
+
+/**
+ * `*out` = 1 when the search believes the group may be in MTR `mtr`, else
+ * 0 (always 0 when not searching).
+ *
+ * # Safety
+ * `planner` from `mtr_planner_create`; `out` writable.
+ */
+enum MtrError mtr_planner_maybe_in(const struct MtrPlanner *planner, uint32_t mtr, uint8_t *out);
 
 /**
  * The current plan (camera positions for the coming steps): the first

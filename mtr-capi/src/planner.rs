@@ -338,6 +338,54 @@ pub unsafe extern "C" fn mtr_planner_current_mtr(
     unsafe { check::put(out, s.planner.current_mtr().unwrap_or(MTR_NONE)) }
 }
 
+/// While searching: `*goal` = the MTR the camera is heading for
+/// (`MTR_NONE` when none) and `*possible` = how many MTRs the group may be
+/// in; both `MTR_NONE` when the camera is not searching.
+///
+/// # Safety
+/// `planner` from `mtr_planner_create`; `goal`, `possible` writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn mtr_planner_search(
+    planner: *const MtrPlanner,
+    goal: *mut u32,
+    possible: *mut u32,
+) -> MtrError {
+    // SAFETY: forwarded contract.
+    let s = tri!(unsafe { slot_of(planner) });
+    tri!(check::ptr(goal.cast_const()));
+    tri!(check::ptr(possible.cast_const()));
+    let (g, n) = match s.planner.search_info() {
+        Some(i) => (i.goal.unwrap_or(MTR_NONE), i.possible),
+        None => (MTR_NONE, MTR_NONE),
+    };
+    // SAFETY: both checked non-NULL and aligned; writable (contract).
+    unsafe {
+        goal.write(g);
+        possible.write(n);
+    }
+    MtrError::Ok
+}
+
+/// `*out` = 1 when the search believes the group may be in MTR `mtr`, else
+/// 0 (always 0 when not searching).
+///
+/// # Safety
+/// `planner` from `mtr_planner_create`; `out` writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn mtr_planner_maybe_in(
+    planner: *const MtrPlanner,
+    mtr: u32,
+    out: *mut u8,
+) -> MtrError {
+    // SAFETY: forwarded contract.
+    let s = tri!(unsafe { slot_of(planner) });
+    if mtr >= s.map.mtr_count() {
+        return MtrError::OutOfRange;
+    }
+    // SAFETY: forwarded contract.
+    unsafe { check::put(out, u8::from(s.planner.maybe_in(mtr))) }
+}
+
 fn vecs(v: &[[f32; 2]]) -> impl Iterator<Item = MtrVec2> + '_ {
     v.iter().map(|p| MtrVec2 { x: p[0], y: p[1] })
 }

@@ -62,6 +62,10 @@ pub const MTR_STATUS_GHOSTS_USED: u32 = 1 << 6;
 pub const MTR_STATUS_INVALID_INPUT: u32 = 1 << 7;
 /// Status flag: the LP failed numerically and the exact chain pass gave the plan.
 pub const MTR_STATUS_LP_FALLBACK: u32 = 1 << 8;
+/// Status flag: nobody in view; the camera is searching (see `mtr_planner_search`).
+pub const MTR_STATUS_SEARCHING: u32 = 1 << 9;
+/// Status flag: the map has more MTRs than the search tracks; the rest were not searched.
+pub const MTR_STATUS_SEARCH_LIMITED: u32 = 1 << 10;
 
 /// A point or vector. [Unit: world units, or world units/s for velocities]
 #[repr(C)]
@@ -131,6 +135,10 @@ pub struct MtrPlannerConfig {
     pub unlimited_speed: u8,
     /// Non-zero: keep a stand-off distance so the cone holds the group.
     pub standoff: u8,
+    /// Non-zero: search while nobody is in view (head where the group most
+    /// likely is and sweep what has not been looked at) instead of
+    /// following dead-reckoned ghosts.
+    pub search: u8,
 }
 
 /// Result of one `mtr_planner_step`.
@@ -280,6 +288,7 @@ impl MtrPlannerConfig {
             ghosts: self.ghosts != 0,
             unlimited_speed: self.unlimited_speed != 0,
             standoff: self.standoff != 0,
+            search: self.search != 0,
         }
     }
     pub(crate) fn from_rt(c: &PlannerConfig) -> Self {
@@ -296,6 +305,7 @@ impl MtrPlannerConfig {
             ghosts: u8::from(c.ghosts),
             unlimited_speed: u8::from(c.unlimited_speed),
             standoff: u8::from(c.standoff),
+            search: u8::from(c.search),
         }
     }
     pub(crate) fn is_finite(&self) -> bool {

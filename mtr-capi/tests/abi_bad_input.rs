@@ -578,6 +578,7 @@ fn c_rt(c: &MtrPlannerConfig) -> mtr_runtime::PlannerConfig {
         ghosts: c.ghosts != 0,
         unlimited_speed: c.unlimited_speed != 0,
         standoff: c.standoff != 0,
+        search: c.search != 0,
     }
 }
 

@@ -45,6 +45,7 @@ fn abi_poses(bytes: &[u8], frames: u32, capacity: u32) -> Vec<[u32; 3]> {
         ghosts: 1,
         unlimited_speed: 0,
         standoff: 1,
+        search: 1,
     };
     let mut len = 0.0f32;
     if info.mtr_count > 0 {
@@ -254,4 +255,120 @@ fn lookups_agree_with_the_runtime_on_every_cell() {
             .collect();
         assert_eq!(&v[..n], &want[..]);
     }
+}
+
+#[test]
+fn search_read_outs_match_the_runtime() {
+    // A group seen for 30 frames, then gone: the camera searches, and the
+    // ABI's goal, belief size and per-MTR belief equal the runtime's.
+    let bytes = bars();
+    let rt = mtr_runtime::MtrMap::from_bytes(&bytes).unwrap();
+    let mut map = MtrMap {
+        opaque: [0; MTR_MAP_WORDS],
+    };
+    let mut cfg = MtrPlannerConfig::default();
+    let mut layout = MtrPlannerLayout::default();
+    unsafe {
+        assert_eq!(
+            mtr_map_load(bytes.as_ptr(), bytes.len(), &mut map, core::ptr::null_mut()),
+            MtrError::Ok
+        );
+        assert_eq!(mtr_planner_config_default(&mut cfg), MtrError::Ok);
+        assert_eq!(
+            mtr_planner_layout(32, cfg.horizon, &mut layout),
+            MtrError::Ok
+        );
+    }
+    let start = MtrPose {
+        x: 30.0,
+        y: 10.0,
+        heading: 0.0,
+    };
+    let mut mem = buffer(layout.bytes);
+    let mut p: *mut MtrPlanner = core::ptr::null_mut();
+    unsafe {
+        assert_eq!(
+            mtr_planner_create(
+                &map,
+                &cfg,
+                &start,
+                32,
+                mem.as_mut_ptr().cast(),
+                layout.bytes,
+                &mut p
+            ),
+            MtrError::Ok
+        );
+    }
+    let rt_cfg = mtr_runtime::PlannerConfig::default();
+    let mut native: mtr_runtime::Planner<32, 20> = mtr_runtime::Planner::new(
+        rt,
+        rt_cfg,
+        mtr_runtime::CameraPose {
+            pos: [30.0, 10.0],
+            heading: 0.0,
+        },
+    );
+    let mut searched = 0;
+    for f in 0..120 {
+        let seen: Vec<MtrTarget> = if f < 30 {
+            (0..6)
+                .map(|k| MtrTarget {
+                    x: 30.0 + 0.2 * f as f32 + k as f32,
+                    y: 10.0,
+                    vx: 2.0,
+                    vy: 0.0,
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let obs: Vec<mtr_runtime::TargetObs> = seen
+            .iter()
+            .map(|t| mtr_runtime::TargetObs {
+                pos: [t.x, t.y],
+                vel: [t.vx, t.vy],
+            })
+            .collect();
+        let mut out = MtrStepOutput::default();
+        unsafe {
+            assert_eq!(
+                mtr_planner_step(p, seen.as_ptr(), seen.len(), 6, &mut out),
+                MtrError::Ok
+            )
+        };
+        let want = native.step(&obs, 6);
+        assert_eq!(out.status, want.status.0, "frame {f}");
+        let (mut goal, mut possible) = (0u32, 0u32);
+        unsafe {
+            assert_eq!(
+                mtr_planner_search(p, &mut goal, &mut possible),
+                MtrError::Ok
+            )
+        };
+        match native.search_info() {
+            Some(i) => {
+                assert_eq!(
+                    (goal, possible),
+                    (i.goal.unwrap_or(MTR_NONE), i.possible),
+                    "frame {f}"
+                );
+                searched += 1;
+            }
+            None => assert_eq!((goal, possible), (MTR_NONE, MTR_NONE), "frame {f}"),
+        }
+        for m in 0..rt.mtr_count() {
+            let mut b = 9u8;
+            unsafe { assert_eq!(mtr_planner_maybe_in(p, m, &mut b), MtrError::Ok) };
+            assert_eq!(b != 0, native.maybe_in(m), "frame {f}, MTR {m}");
+        }
+    }
+    assert!(searched > 0, "the camera never searched");
+    let mut b = 0u8;
+    unsafe {
+        assert_eq!(
+            mtr_planner_maybe_in(p, rt.mtr_count(), &mut b),
+            MtrError::OutOfRange
+        )
+    };
 }
