@@ -300,6 +300,14 @@ fuzz_target!(|data: &[u8]| {
                         assert!(pose.x.is_finite() && pose.y.is_finite());
                         assert_eq!(mtr_planner_current_mtr(planner, &mut m), MtrError::Ok);
                         assert!(m == MTR_NONE || m < info.mtr_count);
+                        let (mut goal, mut possible) = (0u32, 0u32);
+                        assert_eq!(mtr_planner_search(planner, &mut goal, &mut possible), MtrError::Ok);
+                        assert!(goal == MTR_NONE || goal < info.mtr_count);
+                        assert!(possible == MTR_NONE || possible <= info.mtr_count);
+                        let q = m.wrapping_add(u32::from(b.u8()));
+                        let mut flag = 0u8;
+                        let e2 = mtr_planner_maybe_in(planner, q, &mut flag);
+                        assert!(e2 == MtrError::Ok || (e2 == MtrError::OutOfRange && q >= info.mtr_count));
                     }
                     e
                 }
