@@ -36,10 +36,9 @@ use std::time::Instant;
 /// Why a compile failed.
 #[derive(Debug, thiserror::Error)]
 pub enum CompileError {
-    /// The map has no free cell at all.
-    #[error(
-        "map `{0}` has no free cells: nothing to compile (check --obstacle dark|light and --threshold)"
-    )]
+    /// The map has no free cell at all. (What to try depends on the input
+    /// kind; the command line adds it.)
+    #[error("map `{0}` has no free cells: nothing to compile")]
     NoFreeCells(String),
     /// The grid's fields disagree with each other.
     #[error("map `{name}`: malformed grid: {what}")]

@@ -73,19 +73,45 @@ pub enum ReadError {
 }
 
 /// Optional advice appended to a [`ReadError::TooLarge`] message.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Hint {
     /// No advice.
     None,
-    /// Suggest a coarser cell size (polygon maps).
-    CellSize,
+    /// A coarser cell size would do (maps rasterized at a cell size).
+    CellSize {
+        /// The smallest cell size whose grid fits the limit. [Unit: world units]
+        smallest: f64,
+        /// A round cell size at least `smallest` whose grid has at most
+        /// [`crate::raster::SUGGESTED_CELLS`] cells. [Unit: world units]
+        suggested: f64,
+        /// The grid at `suggested`, width × height. [Unit: cells]
+        grid: (u64, u64),
+    },
+}
+
+impl Hint {
+    /// The suggested cell size, if the hint has one.
+    pub fn suggested_cell_size(&self) -> Option<f64> {
+        match self {
+            Hint::None => None,
+            Hint::CellSize { suggested, .. } => Some(*suggested),
+        }
+    }
 }
 
 impl fmt::Display for Hint {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Hint::None => Ok(()),
-            Hint::CellSize => f.write_str("; use a larger cell size (--cell-size)"),
+            Hint::CellSize {
+                smallest,
+                suggested,
+                grid,
+            } => write!(
+                f,
+                "; the smallest cell size that fits is {smallest}; try --cell-size {suggested} ({}x{} cells) or --cell-size auto",
+                grid.0, grid.1
+            ),
         }
     }
 }
@@ -99,6 +125,13 @@ impl ReadError {
             | ReadError::In { file, .. }
             | ReadError::Unsupported { file, .. }
             | ReadError::TooLarge { file, .. } => file,
+        }
+    }
+    /// The cell size a [`ReadError::TooLarge`] suggests, if any.
+    pub fn suggested_cell_size(&self) -> Option<f64> {
+        match self {
+            ReadError::TooLarge { hint, .. } => hint.suggested_cell_size(),
+            _ => None,
         }
     }
     /// Line and column, for errors at a text position.

@@ -5,8 +5,8 @@
 //! a `Compiled` rebuilt from a file ([`decode`]: grid, MTRs with paths,
 //! cumulative lengths and quantized intervals, overlaps, hashes; the
 //! medial-axis graph and the statistics other than counts are not in the
-//! file and come back empty), a text report ([`inspect_text`]) and the JSON
-//! of issue 3 §6 ([`inspect_json`]).
+//! file and come back empty) and a text report ([`inspect_text`]; the JSON
+//! dump is [`crate::inspect::write_json`]).
 //!
 //! Everything read goes through `mtr-runtime`'s validating loader, so these
 //! functions see exactly what a game would see. Values in the file are
@@ -18,7 +18,6 @@ use crate::model::{CompileParams, CompileStats, Compiled, MedialGraph, Mtr, MtrC
 use core::fmt::Write as _;
 use mtr_format::write::{FileInput, MtrInput, WriteError};
 use mtr_runtime::{LoadError, MtrMap};
-use serde_json::{Value, json};
 
 /// Errors of this module.
 #[derive(Debug, thiserror::Error)]
@@ -181,6 +180,21 @@ pub fn decode(bytes: &[u8]) -> Result<Compiled, MtrFileError> {
 /// # Errors
 /// [`MtrFileError::Load`] for an invalid file.
 pub fn inspect_text(bytes: &[u8]) -> Result<String, MtrFileError> {
+    inspect_text_limited(bytes, None)
+}
+
+/// Files with more MTRs than this get a summary from `mtrc inspect`
+/// (without `--all`): the first [`SUMMARY_MTRS`] MTRs and a count of the rest.
+pub const SUMMARY_ABOVE: u32 = 256;
+/// MTRs listed in a summary.
+pub const SUMMARY_MTRS: u32 = 32;
+
+/// [`inspect_text`] listing at most `max_mtrs` MTRs (all with `None`),
+/// followed by a line saying how many were left out.
+///
+/// # Errors
+/// [`MtrFileError::Load`] for an invalid file.
+pub fn inspect_text_limited(bytes: &[u8], max_mtrs: Option<u32>) -> Result<String, MtrFileError> {
     let m = MtrMap::from_bytes(bytes)?;
     let f = m.file();
     let mut s = String::new();
@@ -275,7 +289,8 @@ pub fn inspect_text(bytes: &[u8]) -> Result<String, MtrFileError> {
             }
         }
     }
-    for id in 0..m.mtr_count() {
+    let listed = max_mtrs.map_or(m.mtr_count(), |k| k.min(m.mtr_count()));
+    for id in 0..listed {
         let cells = per_mtr.get(id as usize).copied().unwrap_or(0);
         let _ = writeln!(
             s,
@@ -290,66 +305,14 @@ pub fn inspect_text(bytes: &[u8]) -> Result<String, MtrFileError> {
                 .join(", ")
         );
     }
+    if listed < m.mtr_count() {
+        let _ = writeln!(
+            s,
+            "  … {} more MTRs (--all lists every one, --json dumps everything)",
+            m.mtr_count() - listed
+        );
+    }
     Ok(s)
-}
-
-/// The JSON dump of issue 3 §6:
-/// `{"grid": {"width","height","cell_size","origin","rows"}, "mtrs": [{"id","path","length","cells": [[c,r,s,t],...]}]}`
-/// plus extra fields (`name`, `source_hash`, `params_hash`, per-MTR `edge`
-/// and `overlaps`). `rows[r]` has character `c` = `.` (free) or `@`
-/// (blocked) for cell (c, r); `s`, `t` are the stored (quantized) values.
-///
-/// # Errors
-/// [`MtrFileError::Load`] for an invalid file.
-pub fn inspect_json(bytes: &[u8]) -> Result<Value, MtrFileError> {
-    let c = decode(bytes)?;
-    let w = c.grid.width as usize;
-    let rows: Vec<String> = c
-        .grid
-        .blocked
-        .chunks(w.max(1))
-        .map(|row| row.iter().map(|&b| if b { '@' } else { '.' }).collect())
-        .collect();
-    let mut adj: Vec<Vec<u32>> = vec![Vec::new(); c.mtrs.len()];
-    for &(a, b) in &c.overlaps {
-        if let Some(l) = adj.get_mut(a as usize) {
-            l.push(b);
-        }
-        if let Some(l) = adj.get_mut(b as usize) {
-            l.push(a);
-        }
-    }
-    for l in &mut adj {
-        l.sort_unstable();
-    }
-    let mtrs: Vec<Value> = c
-        .mtrs
-        .iter()
-        .map(|m| {
-            let overl = adj.get(m.id as usize).cloned().unwrap_or_default();
-            json!({
-                "id": m.id,
-                "edge": m.edge,
-                "path": m.path,
-                "length": m.length,
-                "overlaps": overl,
-                "cells": m.cells.iter().map(|x| json!([x.cell as usize % w, x.cell as usize / w, x.s, x.t])).collect::<Vec<_>>(),
-            })
-        })
-        .collect();
-    Ok(json!({
-        "name": c.name,
-        "source_hash": format!("{:016x}", c.source_hash),
-        "params_hash": format!("{:016x}", MtrMap::from_bytes(bytes)?.params_hash()),
-        "grid": {
-            "width": c.grid.width,
-            "height": c.grid.height,
-            "cell_size": c.grid.cell_size,
-            "origin": c.grid.origin,
-            "rows": rows,
-        },
-        "mtrs": mtrs,
-    }))
 }
 
 /// A small hand-built [`Compiled`] (7×5 grid, a wall, three MTRs) for tests
@@ -455,25 +418,17 @@ mod tests {
     }
 
     #[test]
-    fn json_schema() {
+    fn text_report_and_summary() {
         let b = to_bytes(&sample_compiled());
-        let j = inspect_json(&b).unwrap();
-        assert_eq!(j["grid"]["width"], 7);
-        assert_eq!(j["grid"]["height"], 5);
-        assert_eq!(j["grid"]["cell_size"], 1.0);
-        assert_eq!(j["grid"]["origin"], json!([0.0, 0.0]));
-        assert_eq!(j["grid"]["rows"][1], "...@...");
-        assert_eq!(j["grid"]["rows"].as_array().unwrap().len(), 5);
-        let m1 = &j["mtrs"][1];
-        assert_eq!(m1["id"], 1);
-        assert_eq!(m1["path"], json!([[1.5, 0.5], [1.5, 4.5]]));
-        assert_eq!(m1["length"], 4.0);
-        assert_eq!(m1["cells"][3][0], 2);
-        assert_eq!(m1["cells"][3][1], 4);
-        assert!((m1["cells"][2][2].as_f64().unwrap() - 0.123456).abs() < 1e-5);
         let t = inspect_text(&b).unwrap();
         assert!(t.contains("grid: 7 x 5 cells"), "{t}");
         assert!(t.contains("mtrs: 3"), "{t}");
+        assert!(t.contains("  2: edge 12"), "{t}");
+        let short = inspect_text_limited(&b, Some(1)).unwrap();
+        assert!(short.contains("  0: edge 10"), "{short}");
+        assert!(!short.contains("  1: edge 11"), "{short}");
+        assert!(short.contains("2 more MTRs"), "{short}");
+        assert_eq!(inspect_text_limited(&b, Some(3)).unwrap(), t);
     }
 
     #[test]

@@ -252,8 +252,91 @@ pub(crate) fn grow_margin(lo: &mut Point, hi: &mut Point, cs: f64) {
     }
 }
 
+/// The cell size a too-large map's error suggests keeps the grid at or
+/// under this many cells (1024 × 1024: about a second to compile on one
+/// core, see BENCHMARKS.md). [Unit: cells]
+pub const SUGGESTED_CELLS: u64 = 1 << 20;
+
+/// Largest coordinate magnitude a map may use: the `.mtr` file stores world
+/// coordinates as 32-bit floats. [Unit: world units]
+pub const MAX_COORD: f64 = f32::MAX as f64;
+
+/// Width and height of the grid over `lo..hi` at cell size `cs`, as floats
+/// (they may be huge or infinite).
+fn frame_size(lo: Point, hi: Point, cs: f64) -> (f64, f64) {
+    let w = ((hi[0] / cs).ceil() - (lo[0] / cs).floor()).max(1.0);
+    let h = ((hi[1] / cs).ceil() - (lo[1] / cs).floor()).max(1.0);
+    (w, h)
+}
+
+fn fits(lo: Point, hi: Point, cs: f64, limit: u64) -> bool {
+    let (w, h) = frame_size(lo, hi, cs);
+    w * h <= limit as f64
+}
+
+/// `x` rounded up to three significant digits, as the nearest double to
+/// that decimal (so it prints as written).
+fn round_up_3(x: f64) -> f64 {
+    let e = x.log10().floor() as i32;
+    let k = 2 - e;
+    if k > 0 {
+        let p = 10f64.powi(k);
+        (x * p).ceil() / p
+    } else {
+        let p = 10f64.powi(-k);
+        (x / p).ceil() * p
+    }
+}
+
+/// The round cell sizes 1, 2, 2.5, 5 × 10^k, from the first one ≥ `x`.
+fn round_sizes_from(x: f64) -> impl Iterator<Item = f64> {
+    let e0 = x.log10().floor() as i32 - 1;
+    (e0..e0 + 40)
+        .flat_map(|e| {
+            [1.0, 2.0, 2.5, 5.0].into_iter().map(move |m| {
+                if e >= 0 {
+                    m * 10f64.powi(e)
+                } else {
+                    m / 10f64.powi(-e)
+                }
+            })
+        })
+        .filter(move |&c| c >= x)
+}
+
+/// The advice for a box too large at its cell size: the smallest cell size
+/// (three significant digits) whose grid fits [`crate::read::MAX_CELLS`],
+/// and the first round size at least that big whose grid has at most
+/// [`SUGGESTED_CELLS`] cells. `None` when the box is not finite.
+pub fn cell_size_hint(lo: Point, hi: Point) -> Option<Hint> {
+    let area = (hi[0] - lo[0]).max(0.0) * (hi[1] - lo[1]).max(0.0);
+    let side = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    if !(area.is_finite() && side.is_finite() && side > 0.0) {
+        return None;
+    }
+    let limit = crate::read::MAX_CELLS;
+    // w·h ≥ area/cs² and each side ≥ side/cs: a lower bound to start from.
+    let start = (area / limit as f64).sqrt().max(side / limit as f64);
+    let mut smallest = round_up_3(start);
+    for _ in 0..10_000 {
+        if fits(lo, hi, smallest, limit) {
+            break;
+        }
+        smallest = round_up_3(smallest * 1.001);
+    }
+    let suggested = round_sizes_from(smallest).find(|&c| fits(lo, hi, c, SUGGESTED_CELLS))?;
+    let (w, h) = frame_size(lo, hi, suggested);
+    Some(Hint::CellSize {
+        smallest,
+        suggested,
+        grid: (w as u64, h as u64),
+    })
+}
+
 /// Grid placement for a box: origin rounded down, size rounded up, checked
-/// against the cell limit.
+/// against the cell limit. A box too large for `cs` gets a
+/// [`ReadError::TooLarge`] with [`cell_size_hint`]'s advice; coordinates
+/// beyond [`MAX_COORD`] get a plain message.
 pub(crate) fn frame_of_box(
     name: &str,
     lo: Point,
@@ -261,21 +344,45 @@ pub(crate) fn frame_of_box(
     cs: f64,
     what: &str,
 ) -> Result<(Point, u32, u32), ReadError> {
+    if let Some(v) = [lo[0], lo[1], hi[0], hi[1]]
+        .into_iter()
+        .find(|v| !(v.abs() <= MAX_COORD))
+    {
+        return Err(ReadError::inn(
+            name,
+            what,
+            format!(
+                "coordinate {v:e} is out of range: world coordinates must lie within ±3.4e38 (the .mtr file stores 32-bit floats)"
+            ),
+        ));
+    }
     let c0 = (lo[0] / cs).floor();
     let r0 = (lo[1] / cs).floor();
-    let w = ((hi[0] / cs).ceil() - c0).max(1.0);
-    let h = ((hi[1] / cs).ceil() - r0).max(1.0);
+    let (w, h) = frame_size(lo, hi, cs);
     let cells = w * h;
-    if cells.is_nan() || cells > crate::read::MAX_CELLS as f64 {
-        // `as` saturates, so absurd boxes still give a readable message.
+    if !(cells <= crate::read::MAX_CELLS as f64) {
+        let hint = cell_size_hint(lo, hi).unwrap_or(Hint::None);
+        if !(w <= u32::MAX as f64 && h <= u32::MAX as f64) {
+            // Too large to count in cells: say it in world units.
+            return Err(ReadError::inn(
+                name,
+                what,
+                format!(
+                    "map too large: {} x {} world units is more than {} cells at cell size {cs}{hint}",
+                    hi[0] - lo[0],
+                    hi[1] - lo[1],
+                    crate::read::MAX_CELLS
+                ),
+            ));
+        }
         return Err(ReadError::TooLarge {
             file: name.to_string(),
             what: format!("{what} / cell size {cs}"),
             width: w as u64,
             height: h as u64,
-            cells: (w * h) as u128,
+            cells: w as u128 * h as u128,
             limit: crate::read::MAX_CELLS,
-            hint: Hint::CellSize,
+            hint,
         });
     }
     crate::read::check_size(
@@ -283,7 +390,7 @@ pub(crate) fn frame_of_box(
         "bounding box / cell size",
         w as u64,
         h as u64,
-        Hint::CellSize,
+        Hint::None,
         None,
     )?;
     Ok(([c0 * cs, r0 * cs], w as u32, h as u32))
@@ -431,6 +538,51 @@ pub(crate) fn mark_segment(a: Point, b: Point, w: u32, h: u32, out: &mut [bool])
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The hint's smallest cell size fits and 1% less does not (counted
+    /// directly); the suggested one is round and keeps the grid at or under
+    /// SUGGESTED_CELLS; the grid it reports is the grid at that size.
+    #[test]
+    fn cell_size_hint_is_tight_and_round() {
+        let boxes = [
+            ([0.0, 0.0], [99_980.0, 99_980.0]),
+            ([-3.5, 7.25], [20_000.0, 123.0]),
+            ([0.0, 0.0], [1e9, 2e9]),
+            ([0.5, 0.5], [8192.5, 8193.0]),
+        ];
+        for (lo, hi) in boxes {
+            let Some(Hint::CellSize {
+                smallest,
+                suggested,
+                grid,
+            }) = cell_size_hint(lo, hi)
+            else {
+                panic!("no hint for {lo:?}..{hi:?}");
+            };
+            let cells = |cs: f64| {
+                let w = ((hi[0] / cs).ceil() - (lo[0] / cs).floor()).max(1.0);
+                let h = ((hi[1] / cs).ceil() - (lo[1] / cs).floor()).max(1.0);
+                (w, h)
+            };
+            let (w, h) = cells(smallest);
+            assert!(w * h <= crate::read::MAX_CELLS as f64, "{smallest} fits");
+            let (w, h) = cells(smallest * 0.99);
+            assert!(
+                w * h > crate::read::MAX_CELLS as f64,
+                "{smallest} is the smallest"
+            );
+            assert!(suggested >= smallest);
+            let (w, h) = cells(suggested);
+            assert!(w * h <= SUGGESTED_CELLS as f64);
+            assert_eq!(grid, (w as u64, h as u64));
+            let mant = suggested / 10f64.powi(suggested.log10().floor() as i32);
+            assert!(
+                [1.0, 2.0, 2.5, 5.0].iter().any(|m| (mant - m).abs() < 1e-9),
+                "{suggested} is round"
+            );
+        }
+        assert_eq!(cell_size_hint([0.0, 0.0], [f64::MAX, f64::MAX]), None);
+    }
     use crate::map::Polygon;
 
     /// Area of `ring ∩ [c, c+1] × [r, r+1]` by Sutherland–Hodgman clipping:

@@ -10,15 +10,20 @@ use anyhow::Context;
 use mtrc::bench::{BenchResult, bench_map, fit_exponent, scale_grid};
 use mtrc::map::Map;
 use mtrc::model::CompileParams;
-use mtrc::read::{ReadOptions, read_map};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
+#[command(after_help = "\
+Examples:
+  mtrc bench maps/bars.geojson                          median of 3 compiles, 2 threads
+  mtrc bench maps/*.geojson --threads 2 --repeat 5 --speedup
+  mtrc bench maps/external/arena.map --scale --threads 1
+  mtrc bench maps/rss.geojson --lambda 2 --cell-size 0.5")]
 pub struct Args {
     /// Map files (default: everything in maps/ and maps/external/).
     pub maps: Vec<PathBuf>,
-    /// Worker threads for the timed compiles.
-    #[arg(long, default_value_t = 2)]
+    /// Worker threads for the timed compiles, 1-512.
+    #[arg(long, default_value_t = 2, value_parser = super::parse_threads)]
     pub threads: usize,
     /// Compiles per map; medians are reported.
     #[arg(long, default_value_t = 3)]
@@ -29,12 +34,10 @@ pub struct Args {
     /// Scale the first map to 128², 256², 512², 1024² and fit the exponent.
     #[arg(long)]
     pub scale: bool,
-    /// Medial-axis λ. [world units]
-    #[arg(long, default_value_t = CompileParams::default().lambda, allow_hyphen_values = true)]
-    pub lambda: f64,
-    /// Cell size for polygon maps. [world units]
-    #[arg(long)]
-    pub cell_size: Option<f64>,
+    /// Compile options (λ, cell size, bitmap threshold, format), the same
+    /// as `mtrc compile`'s.
+    #[command(flatten)]
+    pub compile: super::CompileArgs,
 }
 
 fn default_maps() -> Vec<PathBuf> {
@@ -83,9 +86,6 @@ fn row(r: &BenchResult, extra: &str) -> String {
 }
 
 pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
-    if args.threads == 0 {
-        return Err(bad_input(anyhow::anyhow!("--threads must be at least 1")));
-    }
     let paths = if args.maps.is_empty() {
         default_maps()
     } else {
@@ -96,13 +96,9 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
             "no maps given and none found in maps/ or maps/external/"
         )));
     }
-    let opts = ReadOptions {
-        cell_size: args.cell_size,
-        ..ReadOptions::default()
-    };
-    let load = |p: &Path| -> anyhow::Result<Map> { read_map(p, &opts).map_err(bad_input) };
+    let load = |p: &Path| -> anyhow::Result<Map> { args.compile.read.read(p, ui) };
     let params = |t: usize| CompileParams {
-        lambda: args.lambda,
+        lambda: args.compile.lambda,
         threads: Some(t),
     };
     println!(
@@ -125,6 +121,7 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
             let map = load(p)?;
             ui.note(format!("timing {}", p.display()));
             let r = bench_map(&map, &params(args.threads), args.repeat)
+                .map_err(bad_input)
                 .with_context(|| format!("{}: cannot compile", p.display()))?;
             let mut extra = String::new();
             if args.speedup && args.threads != 1 {

@@ -1,80 +1,102 @@
 //! `mtrc compile MAP -o OUT.mtr`: read a map, compile it (progress bar on
-//! stderr), write the `.mtr` file atomically, print the statistics (stdout)
-//! and a one-line summary (stderr).
-use super::{MapArgs, Ui, bad_input, progress, write_output};
+//! stderr), check the result ([`mtrc::quality`]: below `--min-coverage` or
+//! without MTRs it is an error and nothing is written), write the `.mtr`
+//! file atomically (or to standard output with `-o -`), print `warning:`
+//! lines for doubtful results, the statistics (stdout, or stderr with
+//! `-o -`) and a one-line summary (stderr).
+use super::{CompileArgs, Ui, bad_input, compile_map, is_stdout, refuse_same_file, write_output};
 use anyhow::Context;
-use mtrc::compile::{Diagnostics, compile_detailed};
-use mtrc::model::{CompileParams, Compiled};
-use mtrc::read::read_map;
+use mtrc::compile::Diagnostics;
+use mtrc::model::Compiled;
+use std::io::IsTerminal as _;
 use std::path::PathBuf;
-use std::sync::Mutex;
 use std::time::Instant;
 
 #[derive(clap::Args, Debug)]
+#[command(after_help = "\
+Examples:
+  mtrc compile maps/bars.geojson -o bars.mtr
+  mtrc compile maps/external/arena.map -o arena.mtr --threads 2
+  mtrc compile big-level.geojson -o big.mtr --cell-size auto
+  mtrc compile scan.png -o scan.mtr --obstacle light --threshold 100
+  mtrc compile maps/rss.geojson -o - | wc -c          the .mtr on standard output
+
+A result below --min-coverage, or with no MTR at all, is an error (exit 2)
+and nothing is written; doubtful results print `warning:` lines on stderr.")]
 pub struct Args {
-    /// The map file (Moving AI .map, PNG/PNM bitmap, GeoJSON, .poly, .json, .obj).
+    /// The map file (Moving AI .map, PNG/PNM bitmap, GeoJSON, .poly, .json,
+    /// .obj, .mesh).
     pub map: PathBuf,
-    /// Output .mtr file.
+    /// Output .mtr file; `-` writes it to standard output (the statistics
+    /// then go to stderr).
     #[arg(short, long)]
     pub output: PathBuf,
-    /// Medial-axis pruning parameter λ. [world units]
-    #[arg(long, default_value_t = CompileParams::default().lambda, allow_hyphen_values = true)]
-    pub lambda: f64,
-    /// Worker threads (default: all cores). Never changes the output.
-    #[arg(long)]
+    /// Worker threads, 1-512 (default: all cores). Never changes the output.
+    #[arg(long, value_parser = super::parse_threads)]
     pub threads: Option<usize>,
-    /// Reader options (cell size, bitmap threshold, format), shared with `render`.
+    /// Fail (exit 2, nothing written) when fewer than this share of the free
+    /// cells is covered by MTRs. [percent, 0-100]
+    #[arg(long, default_value_t = mtrc::quality::DEFAULT_MIN_COVERAGE, value_name = "PCT", value_parser = parse_percent)]
+    pub min_coverage: f64,
+    /// Compile options (λ, cell size, bitmap threshold, format), the same
+    /// for every command that compiles a map.
     #[command(flatten)]
-    pub read: MapArgs,
+    pub compile: CompileArgs,
+}
+
+fn parse_percent(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if (0.0..=100.0).contains(&v) => Ok(v),
+        _ => Err("expected a percentage from 0 to 100".into()),
+    }
 }
 
 pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
     let start = Instant::now();
-    let opts = args.read.read_options();
-    if let Some(cs) = opts.cell_size
-        && !(cs.is_finite() && cs > 0.0)
-    {
+    refuse_same_file(&[&args.map], &args.output)?;
+    let to_stdout = is_stdout(&args.output);
+    if to_stdout && std::io::stdout().is_terminal() {
         return Err(bad_input(anyhow::anyhow!(
-            "--cell-size must be a positive number, got {cs}"
+            "-o -: standard output is a terminal; redirect it to a file or a pipe to receive the binary .mtr"
         )));
     }
-    if args.threads == Some(0) {
-        return Err(bad_input(anyhow::anyhow!("--threads must be at least 1")));
-    }
-    let map = read_map(&args.map, &opts).map_err(bad_input)?;
-    let params = CompileParams {
-        lambda: args.lambda,
-        threads: args.threads,
-    };
-    let bar = Mutex::new((progress(ui, 1, "reading"), String::new()));
-    let report = |phase: &str, done: u64, total: u64| {
-        if let Ok(mut b) = bar.lock() {
-            if b.1 != phase {
-                b.1 = phase.to_string();
-                b.0.set_message(phase.to_string());
-                b.0.set_position(0);
-            }
-            b.0.set_length(total.max(done).max(1));
-            b.0.set_position(done);
-        }
-    };
-    let result = compile_detailed(&map, &params, &report);
-    if let Ok(b) = bar.lock() {
-        b.0.finish_and_clear();
-    }
-    let (compiled, diag) = result
-        .map_err(bad_input)
-        .with_context(|| format!("{}: cannot compile", args.map.display()))?;
-    let bytes = mtrc::mtrfile::try_to_bytes(&compiled)
+    let built = compile_map(&args.map, &args.compile, args.threads, ui)?;
+    let (compiled, diag) = (&built.compiled, &built.diag);
+    mtrc::quality::check_coverage(compiled, args.min_coverage).map_err(|e| {
+        let floor = if compiled.mtrs.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " (or accept it with --min-coverage {})",
+                (100.0 * compiled.stats.coverage()).floor()
+            )
+        };
+        bad_input(anyhow::anyhow!(
+            "{}: {e}; nothing written; {}{floor}",
+            args.map.display(),
+            built.kind.low_coverage_hint()
+        ))
+    })?;
+    let bytes = mtrc::mtrfile::try_to_bytes(compiled)
         .with_context(|| format!("{}: cannot encode the compiled map", args.map.display()))?;
     write_output(&args.output, &bytes)?;
+    super::warn_doubtful(&built, &args.map, None, ui);
     if !ui.quiet {
-        print!("{}", stats_text(&compiled, &diag));
+        let text = stats_text(compiled, diag);
+        if to_stdout {
+            eprint!("{text}");
+        } else {
+            print!("{text}");
+        }
     }
     ui.summary(format!(
         "compiled {} → {} ({} bytes): {} MTRs, coverage {:.2}%, {:.2} s",
         args.map.display(),
-        args.output.display(),
+        if to_stdout {
+            "standard output".to_string()
+        } else {
+            args.output.display().to_string()
+        },
         bytes.len(),
         compiled.mtrs.len(),
         100.0 * compiled.stats.coverage(),
@@ -83,7 +105,7 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The statistics block of issue 3 §9, one `name: value` per line.
+/// The statistics block, one `name: value` per line.
 pub fn stats_text(c: &Compiled, d: &Diagnostics) -> String {
     let s = &c.stats;
     let mut out = String::new();

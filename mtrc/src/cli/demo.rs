@@ -8,6 +8,10 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 #[derive(clap::Args, Debug)]
+#[command(after_help = "\
+Examples:
+  mtrc demo                       everything under demo-out/
+  mtrc demo --out /tmp/tour --steps 300")]
 pub struct Args {
     /// Output folder.
     #[arg(long, short, default_value = "demo-out")]

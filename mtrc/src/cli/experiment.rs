@@ -5,8 +5,9 @@
 //! Maps: `fig*` use the four bundled environments (`maps/disc.*`,
 //! `maps/bars.*`, `maps/islands.*`, `maps/rss.*`), `maps` uses four real game
 //! maps (`maps/external/…`); `--map` replaces either list. A map file is
-//! compiled with the default parameters (a `.mtr` file is used as it is) and
-//! the simulator gets only the `.mtr` bytes. Protocol: the paper's 32 runs ×
+//! compiled with the compile options (`--lambda`, `--cell-size`, …, the same
+//! options and defaults as `mtrc compile`; a `.mtr` file is used as it is)
+//! and the simulator gets only the `.mtr` bytes. Protocol: the paper's 32 runs ×
 //! 10,000 steps per data point by default; `--quick` is 2 runs × 150 steps
 //! and fewer sweep points (same table shape), for tests and CI.
 use super::Ui;
@@ -27,6 +28,15 @@ pub const EXTERNAL: [&str; 4] = [
 ];
 
 #[derive(clap::Args, Debug)]
+#[command(after_help = "\
+Examples:
+  mtrc experiment fig6 --quick --out out/fig6
+  mtrc experiment fig8b --runs 32 --steps 10000 --out out/fig8b
+  mtrc experiment fig6 --map maps/bars.geojson --cameras mtr,var --runs 4 --out out/bars
+  mtrc experiment maps --map big.geojson --cell-size auto --quick --out out/big
+  mtrc experiment fig6 --combine out/a/fig6.csv --combine out/b/fig6.csv --out out/all
+
+Writes DIR/<name>.csv, DIR/<name>.md and DIR/<name>.svg.")]
 pub struct Args {
     /// Which experiment: fig6, fig7, fig8a, fig8b or maps.
     pub name: String,
@@ -51,8 +61,8 @@ pub struct Args {
     /// Only these cameras (comma separated: reactive,io-25,io-50,var,mtr,mtr-noghost,upper).
     #[arg(long, value_delimiter = ',')]
     pub cameras: Vec<String>,
-    /// Worker threads (default: all cores). Results do not depend on it, timings do.
-    #[arg(long)]
+    /// Worker threads, 1-512 (default: all cores). Results do not depend on it, timings do.
+    #[arg(long, value_parser = super::parse_threads)]
     pub threads: Option<usize>,
     /// View and camera-speed settings.
     #[command(flatten)]
@@ -61,6 +71,10 @@ pub struct Args {
     /// subsets run separately) into one table and plot.
     #[arg(long)]
     pub combine: Vec<PathBuf>,
+    /// Compile options for map files (λ, cell size, bitmap threshold,
+    /// format), the same as `mtrc compile`'s.
+    #[command(flatten)]
+    pub compile: super::CompileArgs,
 }
 
 /// The camera's view and speed (defaults: docs/design/sim.md).
@@ -220,8 +234,9 @@ pub fn bundled_map(stem: &str) -> anyhow::Result<PathBuf> {
 }
 
 /// Loads a map for the simulator: a `.mtr` file as it is, any other map
-/// file read and compiled with the default parameters.
-pub fn load_scene(path: &Path, ui: Ui) -> anyhow::Result<MtrScene> {
+/// file read and compiled with `compile` (warning where `mtrc compile`
+/// would refuse the result).
+pub fn load_scene(path: &Path, compile: &super::CompileArgs, ui: Ui) -> anyhow::Result<MtrScene> {
     let name = path.file_stem().map_or_else(
         || path.display().to_string(),
         |s| s.to_string_lossy().into_owned(),
@@ -232,10 +247,9 @@ pub fn load_scene(path: &Path, ui: Ui) -> anyhow::Result<MtrScene> {
             .map_err(super::bad_input)?
     } else {
         let t0 = Instant::now();
-        let map = mtrc::read::read_map(path, &mtrc::read::ReadOptions::default())
-            .map_err(super::bad_input)?;
-        let compiled = mtrc::compile::compile(&map, &mtrc::model::CompileParams::default())
-            .with_context(|| format!("{}: cannot compile", path.display()))?;
+        let built = super::compile_map(path, compile, None, ui)?;
+        super::warn_doubtful(&built, path, Some(mtrc::quality::DEFAULT_MIN_COVERAGE), ui);
+        let compiled = built.compiled;
         ui.note(format!(
             "compiled {} in {:.1} s ({} MTRs)",
             path.display(),
@@ -257,7 +271,8 @@ pub fn default_maps(name: &str) -> anyhow::Result<Vec<PathBuf>> {
     }
 }
 
-/// Runs an experiment and writes its files; returns the paths written.
+/// Runs an experiment and writes its files; returns the paths written. Map
+/// files are compiled with the default compile options.
 #[allow(clippy::too_many_arguments)]
 pub fn run_named(
     name: &str,
@@ -272,13 +287,39 @@ pub fn run_named(
     sim: SimParams,
     ui: Ui,
 ) -> anyhow::Result<Vec<PathBuf>> {
+    let compile = super::CompileArgs::default();
+    run_named_with(
+        name, maps, runs, steps, seed, cameras, quick, out, threads, sim, &compile, ui,
+    )
+}
+
+/// [`run_named`] with map files compiled with `compile`.
+#[allow(clippy::too_many_arguments)]
+pub fn run_named_with(
+    name: &str,
+    maps: &[PathBuf],
+    runs: u32,
+    steps: u32,
+    seed: u64,
+    cameras: &[String],
+    quick: bool,
+    out: &Path,
+    threads: Option<usize>,
+    sim: SimParams,
+    compile: &super::CompileArgs,
+    ui: Ui,
+) -> anyhow::Result<Vec<PathBuf>> {
     // Own pool: the MTR planner is a large no-heap struct, so workers get big stacks.
     let mut pool = rayon::ThreadPoolBuilder::new().stack_size(64 << 20);
     if let Some(n) = threads {
         pool = pool.num_threads(n.max(1));
     }
     let pool = pool.build().context("cannot start the worker threads")?;
-    pool.install(|| run_named_in_pool(name, maps, runs, steps, seed, cameras, quick, out, sim, ui))
+    pool.install(|| {
+        run_named_in_pool(
+            name, maps, runs, steps, seed, cameras, quick, out, sim, compile, ui,
+        )
+    })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -292,6 +333,7 @@ fn run_named_in_pool(
     quick: bool,
     out: &Path,
     sim: SimParams,
+    compile: &super::CompileArgs,
     ui: Ui,
 ) -> anyhow::Result<Vec<PathBuf>> {
     let Some(_) = preset(name, 0, quick) else {
@@ -310,7 +352,7 @@ fn run_named_in_pool(
     let t0 = Instant::now();
     let scenes: Vec<MtrScene> = maps
         .iter()
-        .map(|p| load_scene(p, ui))
+        .map(|p| load_scene(p, compile, ui))
         .collect::<anyhow::Result<_>>()?;
     ui.note(format!("maps ready in {:.1} s", t0.elapsed().as_secs_f64()));
     let (mut scenarios, sweep) = preset(name, scenes.len(), quick).expect("checked above");
@@ -328,7 +370,10 @@ fn run_named_in_pool(
     let refs: Vec<&dyn Scene> = scenes.iter().map(|s| s as &dyn Scene).collect();
     let bar = super::progress(ui, (spec.scenarios.len() as u64) * runs as u64, name);
     let t1 = Instant::now();
-    let rows = run_experiment(&refs, &spec, &|d, _| bar.set_position(d))?;
+    // Every experiment error is about a map (too small for the flock, a
+    // camera that needs a compiled map): bad input.
+    let rows =
+        run_experiment(&refs, &spec, &|d, _| bar.set_position(d)).map_err(super::bad_input)?;
     bar.finish_and_clear();
     let title = format!(
         "{name}: normalized visibility, {runs} runs × {steps} steps per point (seed {seed})"
@@ -342,6 +387,34 @@ fn run_named_in_pool(
     Ok(files)
 }
 
+/// Usage checks on `--out` before anything runs: it names a folder (not
+/// standard output, not an existing file), and none of the files to be
+/// written there is an input (`--map`, `--combine`).
+fn check_out(args: &Args) -> anyhow::Result<()> {
+    let out = &args.out;
+    if super::is_stdout(out) {
+        return Err(super::bad_input(anyhow::anyhow!(
+            "--out names a folder for three files; standard output (-) is not possible here"
+        )));
+    }
+    if out.exists() && !out.is_dir() {
+        return Err(super::bad_input(anyhow::anyhow!(
+            "{}: --out must name a folder, and this is an existing file",
+            out.display()
+        )));
+    }
+    let inputs: Vec<&Path> = args
+        .maps
+        .iter()
+        .chain(&args.combine)
+        .map(PathBuf::as_path)
+        .collect();
+    for ext in ["csv", "md", "svg"] {
+        super::refuse_same_file(&inputs, &out.join(format!("{}.{ext}", args.name)))?;
+    }
+    Ok(())
+}
+
 pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
     let runs = args.runs.unwrap_or(if args.quick { 2 } else { 32 });
     let steps = args.steps.unwrap_or(if args.quick { 150 } else { 10_000 });
@@ -350,6 +423,7 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
             "--runs and --steps must be at least 1"
         )));
     }
+    check_out(&args)?;
     if !args.combine.is_empty() {
         for f in combine(&args.name, &args.combine, &args.cameras, &args.out)? {
             println!("{}", f.display());
@@ -361,7 +435,7 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
     } else {
         args.maps.clone()
     };
-    let files = run_named(
+    let files = run_named_with(
         &args.name,
         &maps,
         runs,
@@ -372,6 +446,7 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
         &args.out,
         args.threads,
         args.view.sim()?,
+        &args.compile,
         ui,
     )?;
     for f in files {

@@ -6,8 +6,15 @@
 //! silences everything but errors; errors print as `error: <what>` with the
 //! file, line and column first. Helpers every subcommand uses:
 //! [`progress`] (a bar hidden when quiet or when stderr is not a terminal),
-//! [`Ui::note`], [`Ui::summary`], [`bad_input`] (marks an error as exit
-//! status 2) and [`write_output`] (atomic write, see [`mtrc::fsutil`]).
+//! [`Ui::note`], [`Ui::summary`], [`Ui::warn`], [`bad_input`] (marks an
+//! error as exit status 2), [`write_output`] (atomic write, see
+//! [`mtrc::fsutil`]; `-` is standard output) and [`refuse_same_file`] (an
+//! output that is an input is refused before anything is read).
+//!
+//! Every command that compiles a map takes the same [`CompileArgs`] (λ and
+//! the reader options), with the same defaults, and compiles through
+//! [`compile_map`], so a picture, a replay or an experiment is made from
+//! exactly the file `mtrc compile` would write.
 use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
 
@@ -39,7 +46,7 @@ Exit status: 0 success, 2 bad input or usage, 1 internal failure."
 )]
 pub struct Cli {
     /// Print nothing but errors.
-    #[arg(long, short, global = true)]
+    #[arg(long, short, global = true, conflicts_with = "verbose")]
     pub quiet: bool,
     /// Print more detail (phase timings, per-file notes).
     #[arg(long, short, global = true)]
@@ -88,6 +95,12 @@ impl Ui {
             eprintln!("{msg}");
         }
     }
+    /// Prints `warning: <msg>` to stderr, unless `--quiet`.
+    pub fn warn(&self, msg: impl core::fmt::Display) {
+        if !self.quiet {
+            eprintln!("warning: {msg}");
+        }
+    }
 }
 
 /// A progress bar of `len` steps labelled `msg`, drawn on stderr; hidden when
@@ -113,9 +126,10 @@ pub fn progress(ui: Ui, len: u64, msg: &str) -> indicatif::ProgressBar {
 #[derive(clap::Args, Debug, Clone)]
 pub struct MapArgs {
     /// Cell size for rasterizing polygon maps, or the world size of one
-    /// character / pixel of grid and bitmap maps [default: 1].
-    #[arg(long, value_name = "UNITS")]
-    pub cell_size: Option<f64>,
+    /// character / pixel of grid and bitmap maps [default: 1]. `auto`: 1 if
+    /// the grid fits, else the cell size the too-large error suggests.
+    #[arg(long, value_name = "UNITS|auto", value_parser = parse_cell_size)]
+    pub cell_size: Option<CellSizeArg>,
     /// Bitmaps: grey level 0-255 that separates obstacle from free.
     #[arg(long, default_value_t = 128, value_name = "0-255")]
     pub threshold: u8,
@@ -126,6 +140,84 @@ pub struct MapArgs {
     /// of movingai, png, pnm, geojson, earcut, poly, acd2d, obj, mesh.
     #[arg(long, value_name = "FORMAT", value_parser = parse_format)]
     pub format: Option<mtrc::read::Format>,
+}
+
+/// `--cell-size`: a number of world units, or `auto`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CellSizeArg {
+    /// This many world units per cell.
+    Units(f64),
+    /// 1 if the grid fits, else the suggested cell size.
+    Auto,
+}
+
+fn parse_cell_size(s: &str) -> Result<CellSizeArg, String> {
+    if s == "auto" {
+        return Ok(CellSizeArg::Auto);
+    }
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(CellSizeArg::Units(v)),
+        _ => Err("expected a positive number of world units or `auto`".into()),
+    }
+}
+
+/// Upper bound of `--threads`: more workers than this only cost start-up time.
+pub const MAX_THREADS: usize = 512;
+
+/// Parses `--threads`: a whole number from 1 to [`MAX_THREADS`].
+pub fn parse_threads(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if (1..=MAX_THREADS).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a whole number of worker threads from 1 to {MAX_THREADS}"
+        )),
+    }
+}
+
+/// What kind of grid an input makes, for hints that name only the options
+/// that apply to it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InputKind {
+    /// A character grid: one cell per character, the cell size only scales it.
+    Grid,
+    /// A bitmap: one cell per pixel, `--threshold` and `--obstacle` apply.
+    Bitmap,
+    /// Geometry rasterized at `--cell-size`.
+    Rasterized,
+}
+
+impl InputKind {
+    /// The kind of the map file `path` (by `--format`, else its extension).
+    pub fn of(path: &std::path::Path, format: Option<mtrc::read::Format>) -> InputKind {
+        use mtrc::read::Format as F;
+        let f = format.or_else(|| mtrc::read::detect_format(&path.display().to_string(), b"").ok());
+        match f {
+            Some(F::Png | F::Pnm) => InputKind::Bitmap,
+            Some(F::MovingAi) => InputKind::Grid,
+            _ => InputKind::Rasterized,
+        }
+    }
+    /// What to try when a map compiles to no free cells.
+    pub fn no_free_cells_hint(self) -> &'static str {
+        match self {
+            InputKind::Bitmap => "check --obstacle dark|light and --threshold",
+            InputKind::Grid => "every cell of the grid is blocked",
+            InputKind::Rasterized => {
+                "a cell is blocked if any part of it lies in an obstacle or outside the boundary: check the boundary, or use a smaller --cell-size"
+            }
+        }
+    }
+    /// What to try when too little of the map is covered.
+    pub fn low_coverage_hint(self) -> &'static str {
+        match self {
+            InputKind::Bitmap | InputKind::Grid => {
+                "try a smaller --lambda, or check that the map is more than a few cells across"
+            }
+            InputKind::Rasterized => {
+                "try a smaller --cell-size (more cells across each room) or a smaller --lambda"
+            }
+        }
+    }
 }
 
 /// Which bitmap pixels are obstacles.
@@ -145,19 +237,212 @@ fn parse_format(s: &str) -> Result<mtrc::read::Format, String> {
 }
 
 impl MapArgs {
-    /// The reader options these flags ask for.
+    /// The reader options these flags ask for (`auto` reads as the default).
     pub fn read_options(&self) -> mtrc::read::ReadOptions {
         mtrc::read::ReadOptions {
-            cell_size: self.cell_size,
+            cell_size: match self.cell_size {
+                Some(CellSizeArg::Units(v)) => Some(v),
+                Some(CellSizeArg::Auto) | None => None,
+            },
             threshold: self.threshold,
             obstacle_dark: self.obstacle == ObstacleSide::Dark,
             format: self.format,
         }
     }
-    /// Reads a map; errors are bad input (exit status 2).
-    pub fn read(&self, path: &std::path::Path) -> anyhow::Result<mtrc::map::Map> {
-        mtrc::read::read_map(path, &self.read_options()).map_err(bad_input)
+    /// Reads a map; errors are bad input (exit status 2). With
+    /// `--cell-size auto`, a map too large at cell size 1 is read again at
+    /// the suggested cell size, and the choice is printed.
+    pub fn read(&self, path: &std::path::Path, ui: Ui) -> anyhow::Result<mtrc::map::Map> {
+        let opts = self.read_options();
+        let first = mtrc::read::read_map(path, &opts);
+        if self.cell_size != Some(CellSizeArg::Auto) {
+            return first.map_err(bad_input);
+        }
+        let map = match first {
+            Ok(m) => m,
+            Err(e) => match e.suggested_cell_size() {
+                Some(cs) => {
+                    let opts = mtrc::read::ReadOptions {
+                        cell_size: Some(cs),
+                        ..opts
+                    };
+                    mtrc::read::read_map(path, &opts).map_err(bad_input)?
+                }
+                None => return Err(bad_input(e)),
+            },
+        };
+        ui.summary(format_args!(
+            "note: --cell-size auto: {} world units per cell ({}x{} cells)",
+            map.grid.cell_size, map.grid.width, map.grid.height
+        ));
+        Ok(map)
     }
+}
+
+/// The compile options every command that compiles a map takes, with one
+/// set of defaults (`#[command(flatten)] pub compile: super::CompileArgs`).
+#[derive(clap::Args, Debug, Clone)]
+pub struct CompileArgs {
+    /// Medial-axis pruning parameter λ: obstacles smaller than this get no
+    /// loop of the medial axis. [world units]
+    #[arg(long, default_value_t = mtrc::model::CompileParams::default().lambda, value_name = "UNITS", allow_hyphen_values = true)]
+    pub lambda: f64,
+    /// Reader options (cell size, bitmap threshold, format).
+    #[command(flatten)]
+    pub read: MapArgs,
+}
+
+impl Default for CompileArgs {
+    fn default() -> Self {
+        CompileArgs {
+            lambda: mtrc::model::CompileParams::default().lambda,
+            read: MapArgs {
+                cell_size: None,
+                threshold: 128,
+                obstacle: ObstacleSide::Dark,
+                format: None,
+            },
+        }
+    }
+}
+
+/// A map read and compiled by [`compile_map`].
+#[derive(Debug)]
+pub struct Built {
+    /// The map as read.
+    pub map: mtrc::map::Map,
+    /// The compile's result.
+    pub compiled: mtrc::model::Compiled,
+    /// Its extra counts.
+    pub diag: mtrc::compile::Diagnostics,
+    /// What kind of input it was.
+    pub kind: InputKind,
+}
+
+/// Reads and compiles the map at `path` with `args` (a progress bar on
+/// stderr). Every error is bad input, with a hint that fits the input kind,
+/// except a failure to start the worker threads.
+pub fn compile_map(
+    path: &std::path::Path,
+    args: &CompileArgs,
+    threads: Option<usize>,
+    ui: Ui,
+) -> anyhow::Result<Built> {
+    use anyhow::Context as _;
+    let kind = InputKind::of(path, args.read.format);
+    let map = args.read.read(path, ui)?;
+    ui.note(format_args!(
+        "read {}: {}x{} cells, {} free",
+        path.display(),
+        map.grid.width,
+        map.grid.height,
+        map.grid.free_count()
+    ));
+    let params = mtrc::model::CompileParams {
+        lambda: args.lambda,
+        threads,
+    };
+    let bar = std::sync::Mutex::new((progress(ui, 1, "compiling"), String::new()));
+    let report = |phase: &str, done: u64, total: u64| {
+        if let Ok(mut b) = bar.lock() {
+            if b.1 != phase {
+                b.1 = phase.to_string();
+                b.0.set_message(phase.to_string());
+                b.0.set_position(0);
+            }
+            b.0.set_length(total.max(done).max(1));
+            b.0.set_position(done);
+        }
+    };
+    let result = mtrc::compile::compile_detailed(&map, &params, &report);
+    if let Ok(b) = bar.lock() {
+        b.0.finish_and_clear();
+    }
+    let (compiled, diag) = match result {
+        Ok(r) => r,
+        Err(e @ mtrc::compile::CompileError::Threads(..)) => return Err(e.into()),
+        Err(e @ mtrc::compile::CompileError::NoFreeCells(_)) => {
+            return Err(bad_input(anyhow::anyhow!(
+                "{}: cannot compile: {e}; {}",
+                path.display(),
+                kind.no_free_cells_hint()
+            )));
+        }
+        Err(e) => {
+            return Err(bad_input(e))
+                .with_context(|| format!("{}: cannot compile", path.display()));
+        }
+    };
+    Ok(Built {
+        map,
+        compiled,
+        diag,
+        kind,
+    })
+}
+
+/// Prints the `warning:` lines of [`mtrc::quality::assess`] for `b`, and,
+/// with `coverage_floor`, one when the coverage is below it or there is no
+/// MTR (commands that use a compile in memory warn where `compile` fails).
+pub fn warn_doubtful(b: &Built, path: &std::path::Path, coverage_floor: Option<f64>, ui: Ui) {
+    if let Some(min) = coverage_floor
+        && let Err(e) = mtrc::quality::check_coverage(&b.compiled, min)
+    {
+        ui.warn(format_args!(
+            "{}: {e}; {}",
+            path.display(),
+            b.kind.low_coverage_hint()
+        ));
+    }
+    for w in mtrc::quality::assess(&b.compiled) {
+        ui.warn(format_args!("{}: {w}", path.display()));
+    }
+}
+
+/// `true` for the output path `-`: standard output.
+pub fn is_stdout(path: &std::path::Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// `true` when `a` and `b` name the same existing file (also through a
+/// symbolic or hard link).
+pub fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
+    let (Ok(ma), Ok(mb)) = (std::fs::metadata(a), std::fs::metadata(b)) else {
+        return false;
+    };
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt as _;
+        if ma.dev() == mb.dev() && ma.ino() == mb.ino() {
+            return true;
+        }
+    }
+    let _ = (ma, mb);
+    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
+    }
+}
+
+/// Refuses (bad input) an output path that is one of the inputs, so no
+/// command ever overwrites its own source. Call before reading anything.
+pub fn refuse_same_file(
+    inputs: &[&std::path::Path],
+    output: &std::path::Path,
+) -> anyhow::Result<()> {
+    if is_stdout(output) {
+        return Ok(());
+    }
+    for i in inputs {
+        if same_file(i, output) {
+            return Err(bad_input(anyhow::anyhow!(
+                "{}: the output is the input {}; refusing to overwrite it (name another output file)",
+                output.display(),
+                i.display()
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Marks an error as bad input (exit status 2). The marker is not printed.
@@ -166,12 +451,21 @@ pub fn bad_input(e: impl Into<anyhow::Error>) -> anyhow::Error {
     e.into().context(BadInput)
 }
 
-/// Writes an output file atomically; a failure names the file. A path that
+/// Writes an output file atomically (`-`: standard output); a failure
+/// names the file. A path that
 /// cannot be written (missing directory, no permission, a directory in the
 /// way) is a usage error (exit status 2); anything else (disk full, I/O
 /// error) is exit status 1.
 pub fn write_output(path: &std::path::Path, bytes: &[u8]) -> anyhow::Result<()> {
     use std::io::ErrorKind as K;
+    if is_stdout(path) {
+        use std::io::Write as _;
+        let mut out = std::io::stdout().lock();
+        return out
+            .write_all(bytes)
+            .and_then(|_| out.flush())
+            .map_err(|e| anyhow::anyhow!("cannot write to standard output: {e}"));
+    }
     mtrc::fsutil::write_atomic(path, bytes).map_err(|e| {
         let usage = matches!(
             e.kind(),

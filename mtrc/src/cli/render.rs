@@ -5,9 +5,12 @@
 //! and the MTRs but no medial-axis graph or polygons, so it draws the
 //! `map`, `grid`, `mtr` and `overview` layers. A map input draws `map` and
 //! `grid` directly and, for `ma`, `mtr` and `overview`, is first compiled in
-//! memory with `mtrc::compile` (`--lambda`), with a progress bar. The output format follows the extension
-//! of `-o`; the file is written atomically.
-use super::{MapArgs, Ui, bad_input, write_output};
+//! memory with the same compile options and defaults as `mtrc compile`
+//! (so the picture shows the file `compile` would write), with a progress
+//! bar. The output format follows the extension of `-o` (or
+//! `--output-format`; `-o -` writes to standard output); the file is
+//! written atomically.
+use super::{CompileArgs, Ui, bad_input, write_output};
 use anyhow::Context as _;
 use mtrc::render::{Layer, RenderOptions, Scene, render};
 use std::path::PathBuf;
@@ -20,13 +23,17 @@ Examples:
   mtrc render maps/external/arena.map --layer grid -o arena.svg
   mtrc render maps/rss.geojson --layer ma -o rss-ma.png
   mtrc render rss.mtr --layer overview -o rss-overview.png
-  mtrc render rss.mtr --layer mtr --mtr 4 -o rss-mtr4.svg")]
+  mtrc render rss.mtr --layer mtr --mtr 4 -o rss-mtr4.svg
+  mtrc render maps/bars.geojson --layer overview --lambda 2 -o - --output-format svg > bars.svg")]
 pub struct Args {
     /// A map file (.map .png .pgm .ppm .pbm .geojson .json .poly .obj .mesh) or a compiled .mtr file.
     pub input: PathBuf,
-    /// Output picture; .png or .svg.
+    /// Output picture; .png or .svg (`-`: standard output, with --output-format).
     #[arg(short, long, value_name = "OUT")]
     pub output: PathBuf,
+    /// Picture format when the extension of -o does not say it.
+    #[arg(long, value_enum, value_name = "png|svg")]
+    pub output_format: Option<PictureFormat>,
     /// What to draw.
     #[arg(long, value_enum, default_value_t = LayerArg::Map)]
     pub layer: LayerArg,
@@ -36,12 +43,20 @@ pub struct Args {
     /// Longer side of the map area in pixels, 16-4096 (cells are at most 32 px).
     #[arg(long, default_value_t = 900, value_name = "PX")]
     pub size: u32,
-    /// Medial-axis parameter λ when a map file is compiled in memory
-    /// (layers ma, mtr, overview).
-    #[arg(long, default_value_t = 2.0, value_name = "UNITS")]
-    pub lambda: f64,
+    /// Compile options (λ, cell size, bitmap threshold, format) for reading
+    /// a map file and compiling it in memory (layers ma, mtr, overview); the
+    /// same options and defaults as `mtrc compile`.
     #[command(flatten)]
-    pub map: MapArgs,
+    pub compile: CompileArgs,
+}
+
+/// `--output-format` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PictureFormat {
+    /// PNG.
+    Png,
+    /// SVG.
+    Svg,
 }
 
 /// `--layer` values.
@@ -79,17 +94,18 @@ enum Out {
 
 pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
     let start = Instant::now();
+    super::refuse_same_file(&[&args.input], &args.output)?;
     let ext = args
         .output
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    let out = match ext.as_deref() {
-        Some("png") => Out::Png,
-        Some("svg") => Out::Svg,
+    let out = match (args.output_format, ext.as_deref()) {
+        (Some(PictureFormat::Png), _) | (None, Some("png")) => Out::Png,
+        (Some(PictureFormat::Svg), _) | (None, Some("svg")) => Out::Svg,
         _ => {
             return Err(bad_input(anyhow::anyhow!(
-                "{}: expected an output file ending in .png or .svg",
+                "{}: expected an output file ending in .png or .svg (or --output-format png|svg)",
                 args.output.display()
             )));
         }
@@ -128,38 +144,34 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
             .with_context(|| format!("{}", args.input.display()))
             .map_err(bad_input)?
     } else {
-        let map = args.map.read(&args.input)?;
-        ui.note(format_args!(
-            "read {}: {}x{} cells, {} free",
-            args.input.display(),
-            map.grid.width,
-            map.grid.height,
-            map.grid.free_count()
-        ));
-        let compiled = match layer {
-            Layer::Map | Layer::Grid => None,
+        let (map, compiled) = match layer {
+            Layer::Map | Layer::Grid => {
+                let map = args.compile.read.read(&args.input, ui)?;
+                ui.note(format_args!(
+                    "read {}: {}x{} cells, {} free",
+                    args.input.display(),
+                    map.grid.width,
+                    map.grid.height,
+                    map.grid.free_count()
+                ));
+                (map, None)
+            }
             Layer::Ma | Layer::Mtr | Layer::Overview => {
-                let params = mtrc::model::CompileParams {
-                    lambda: args.lambda,
-                    ..Default::default()
-                };
-                let bar = super::progress(ui, 1, "compiling");
-                let report = |phase: &str, done: u64, total: u64| {
-                    bar.set_message(phase.to_string());
-                    bar.set_length(total.max(1));
-                    bar.set_position(done);
-                };
-                let c = mtrc::compile::compile_with_progress(&map, &params, &report)
-                    .with_context(|| format!("{}", args.input.display()))
-                    .map_err(bad_input)?;
-                bar.finish_and_clear();
+                let b = super::compile_map(&args.input, &args.compile, None, ui)?;
+                super::warn_doubtful(
+                    &b,
+                    &args.input,
+                    Some(mtrc::quality::DEFAULT_MIN_COVERAGE),
+                    ui,
+                );
+                let c = b.compiled;
                 ui.note(format_args!(
                     "compiled in memory: {} MA edges, {} MTRs, coverage {:.2}%",
                     c.graph.edges.len(),
                     c.mtrs.len(),
                     100.0 * c.stats.coverage()
                 ));
-                Some(c)
+                (b.map, Some(c))
             }
         };
         let (graph, mtrs) = match &compiled {
@@ -186,7 +198,11 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
         "Rendered {} ({} layer) to {} ({}x{} px) in {:.2}s",
         args.input.display(),
         layer.name(),
-        args.output.display(),
+        if super::is_stdout(&args.output) {
+            "standard output".to_string()
+        } else {
+            args.output.display().to_string()
+        },
         canvas.width,
         canvas.height,
         start.elapsed().as_secs_f64()

@@ -5,7 +5,8 @@
 //! targets (orange rings), the camera and its view cone, the path it
 //! follows (for MTR cameras the supporting path of its current MTR, via
 //! `MtrMap::path_vertices`), and the flock's goal (which the camera does
-//! not know).
+//! not know). A map file is compiled with the same compile options and
+//! defaults as `mtrc compile`.
 use super::Ui;
 use super::experiment::load_scene;
 use anyhow::Context;
@@ -15,6 +16,12 @@ use mtr_sim::run::{Frame, RunConfig, run as run_sim};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
+#[command(after_help = "\
+Examples:
+  mtrc replay maps/rss.geojson --camera mtr -o rss-replay.svg
+  mtrc replay maps/islands.geojson --camera var --steps 600 --seed 3 -o islands-var.png
+  mtrc replay bars.mtr --targets 20 --speed-ratio 1 -o bars-fast.svg
+  mtrc replay big-level.geojson --cell-size auto -o big.svg")]
 pub struct Args {
     /// The map: a map file (compiled on the fly) or a `.mtr` file.
     pub map: PathBuf,
@@ -39,9 +46,14 @@ pub struct Args {
     /// View and camera-speed settings.
     #[command(flatten)]
     pub view: super::experiment::ViewArgs,
-    /// Output file, `.svg` (animated) or `.png` (strip of frames).
+    /// Output file, `.svg` (animated) or `.png` (strip of frames); `-`:
+    /// standard output (an SVG).
     #[arg(short, long)]
     pub out: PathBuf,
+    /// Compile options for a map file (λ, cell size, bitmap threshold,
+    /// format), the same as `mtrc compile`'s.
+    #[command(flatten)]
+    pub compile: super::CompileArgs,
 }
 
 /// What a replay run produced.
@@ -50,7 +62,8 @@ pub struct ReplayResult {
     pub visibility: f64,
 }
 
-/// Runs and draws one replay.
+/// Runs and draws one replay (a map file compiled with the default
+/// compile options).
 #[allow(clippy::too_many_arguments)]
 pub fn replay(
     map: &Path,
@@ -64,10 +77,43 @@ pub fn replay(
     sim: SimParams,
     ui: Ui,
 ) -> anyhow::Result<ReplayResult> {
+    let compile = super::CompileArgs::default();
+    replay_with(
+        map,
+        camera,
+        steps,
+        seed,
+        targets,
+        speed_ratio,
+        frames,
+        out,
+        sim,
+        &compile,
+        ui,
+    )
+}
+
+/// [`replay`] with a map file compiled with `compile`.
+#[allow(clippy::too_many_arguments)]
+pub fn replay_with(
+    map: &Path,
+    camera: &str,
+    steps: u32,
+    seed: u64,
+    targets: u32,
+    speed_ratio: f32,
+    frames: Option<u32>,
+    out: &Path,
+    sim: SimParams,
+    compile: &super::CompileArgs,
+    ui: Ui,
+) -> anyhow::Result<ReplayResult> {
+    super::refuse_same_file(&[map], out)?;
     let kind = CameraKind::parse(camera)
         .with_context(|| format!("unknown camera `{camera}`"))
         .map_err(super::bad_input)?;
     let png = match out.extension().and_then(|e| e.to_str()) {
+        _ if super::is_stdout(out) => false,
         Some("svg") => false,
         Some("png") => true,
         _ => {
@@ -82,15 +128,15 @@ pub fn replay(
             "--steps and --targets must be at least 1 and --speed-ratio positive"
         )));
     }
-    let scene = load_scene(map, ui)?;
+    let scene = load_scene(map, compile, ui)?;
     let roadmap = if kind == CameraKind::Var {
-        Some(roadmap_for(&scene, &sim, seed)?)
+        Some(roadmap_for(&scene, &sim, seed).map_err(super::bad_input)?)
     } else {
         None
     };
     let loaded = scene
         .load()
-        .map_err(|e| anyhow::anyhow!("{}: {e}", map.display()))?;
+        .map_err(|e| super::bad_input(anyhow::anyhow!("{}: {e}", map.display())))?;
     let env = loaded.env();
     let cam = sim.camera(env.cell_size(), speed_ratio);
     let cfg = RunConfig {
@@ -128,12 +174,13 @@ pub fn replay(
         },
         Some(&mut rec),
     )
-    .map_err(|e| anyhow::anyhow!("{}: {e}", map.display()))?;
+    // A run fails only when the map cannot hold the flock: bad input.
+    .map_err(|e| super::bad_input(anyhow::anyhow!("{}: {e}", map.display())))?;
     if missing {
-        anyhow::bail!(
+        return Err(super::bad_input(anyhow::anyhow!(
             "{}: camera `{camera}` is not available for this map",
             map.display()
-        );
+        )));
     }
     let title = format!(
         "{} · camera {} · {} targets · speed ratio {} · seed {} · visibility {:.3}",
@@ -162,7 +209,7 @@ pub fn replay(
 }
 
 pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
-    replay(
+    replay_with(
         &a.map,
         &a.camera,
         a.steps,
@@ -172,6 +219,7 @@ pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
         a.frames,
         &a.out,
         a.view.sim()?,
+        &a.compile,
         ui,
     )?;
     Ok(())
