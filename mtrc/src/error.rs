@@ -109,10 +109,23 @@ impl fmt::Display for Hint {
                 grid,
             } => write!(
                 f,
-                "; the smallest cell size that fits is {smallest}; try --cell-size {suggested} ({}x{} cells) or --cell-size auto",
-                grid.0, grid.1
+                "; the smallest cell size that fits is {}; try --cell-size {} ({}x{} cells) or --cell-size auto",
+                number(*smallest),
+                number(*suggested),
+                grid.0,
+                grid.1
             ),
         }
+    }
+}
+
+/// `v` as written in a message: plain decimals, or `1.5e22` style for very
+/// large or small magnitudes (both read back as the same `f64`).
+pub fn number(v: f64) -> String {
+    if v != 0.0 && !(1e-6..1e15).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
     }
 }
 

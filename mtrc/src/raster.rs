@@ -368,10 +368,11 @@ pub(crate) fn frame_of_box(
                 name,
                 what,
                 format!(
-                    "map too large: {} x {} world units is more than {} cells at cell size {cs}{hint}",
-                    hi[0] - lo[0],
-                    hi[1] - lo[1],
-                    crate::read::MAX_CELLS
+                    "map too large: {} x {} world units is more than {} cells at cell size {}{hint}",
+                    crate::error::number(hi[0] - lo[0]),
+                    crate::error::number(hi[1] - lo[1]),
+                    crate::read::MAX_CELLS,
+                    crate::error::number(cs)
                 ),
             ));
         }

@@ -273,7 +273,9 @@ impl MapArgs {
         };
         ui.summary(format_args!(
             "note: --cell-size auto: {} world units per cell ({}x{} cells)",
-            map.grid.cell_size, map.grid.width, map.grid.height
+            mtrc::error::number(map.grid.cell_size),
+            map.grid.width,
+            map.grid.height
         ));
         Ok(map)
     }

@@ -1,0 +1,270 @@
+//! The `mtrc` binary's conventions, on every subcommand: an output that is
+//! an input is refused (exit 2) and the input is untouched, also through a
+//! symbolic or a hard link; exit 2 for input and usage problems;
+//! `--threads` is bounded; `-q` with `-v` is a usage error; `-o -` writes
+//! the file to standard output; every subcommand's `--help` has examples.
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn scratch(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("mtrc-conv-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Runs `mtrc` in `dir`; (status, stdout bytes, stderr).
+fn mtrc_in(dir: &Path, args: &[&str]) -> (i32, Vec<u8>, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mtrc"))
+        .current_dir(dir)
+        .args(args)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        out.stdout,
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn copy_map(dir: &Path, name: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::copy(root().join("maps").join(name), &p).unwrap();
+    p
+}
+
+#[test]
+fn an_output_that_is_an_input_is_refused_and_the_input_untouched() {
+    let d = scratch("self");
+    copy_map(&d, "rss.geojson");
+    let original = std::fs::read(root().join("maps/rss.geojson")).unwrap();
+    std::os::unix::fs::symlink("rss.geojson", d.join("link.geojson")).unwrap();
+    std::fs::hard_link(d.join("rss.geojson"), d.join("hard.svg")).unwrap();
+    std::fs::hard_link(d.join("rss.geojson"), d.join("hard.mtr")).unwrap();
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["compile", "rss.geojson", "-o", "rss.geojson"],
+        vec!["compile", "rss.geojson", "-o", "./rss.geojson"],
+        vec!["compile", "rss.geojson", "-o", "link.geojson"],
+        vec!["compile", "link.geojson", "-o", "hard.mtr"],
+        vec!["render", "rss.geojson", "-o", "hard.svg"],
+        vec![
+            "render",
+            "rss.geojson",
+            "-o",
+            "link.geojson",
+            "--output-format",
+            "svg",
+        ],
+        vec!["replay", "rss.geojson", "--steps", "5", "-o", "hard.svg"],
+    ];
+    for args in &cases {
+        let (code, _, err) = mtrc_in(&d, args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: ") && err.contains("is the input"),
+            "{args:?}: {err}"
+        );
+        assert_eq!(
+            std::fs::read(d.join("rss.geojson")).unwrap(),
+            original,
+            "{args:?} changed the input"
+        );
+    }
+    // experiment: an output file named like an input (`--combine` CSV).
+    let out = d.join("exp");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("fig6.csv"), b"not a csv").unwrap();
+    let (code, _, err) = mtrc_in(
+        &d,
+        &[
+            "experiment",
+            "fig6",
+            "--combine",
+            "exp/fig6.csv",
+            "--out",
+            "exp",
+        ],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("is the input"), "{err}");
+    assert_eq!(std::fs::read(out.join("fig6.csv")).unwrap(), b"not a csv");
+    // Nothing but what we made is in the folder: no temporary files.
+    let mut names: Vec<String> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        ["exp", "hard.mtr", "hard.svg", "link.geojson", "rss.geojson"]
+    );
+}
+
+#[test]
+fn input_problems_exit_2() {
+    let d = scratch("exit");
+    copy_map(&d, "rss.geojson");
+    let (code, _, err) = mtrc_in(&d, &["compile", "rss.geojson", "-o", "rss.mtr", "-q"]);
+    assert_eq!(code, 0, "{err}");
+    // A flock of 1 000 000 targets does not fit the map: bad input.
+    let (code, _, err) = mtrc_in(
+        &d,
+        &[
+            "replay",
+            "rss.mtr",
+            "--targets",
+            "1000000",
+            "--steps",
+            "5",
+            "-o",
+            "r.svg",
+        ],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("too few"), "{err}");
+    // `--out` naming an existing file: refused before anything runs.
+    std::fs::write(d.join("afile"), b"x").unwrap();
+    let (code, _, err) = mtrc_in(
+        &d,
+        &[
+            "experiment",
+            "fig6",
+            "--quick",
+            "--map",
+            "rss.mtr",
+            "--out",
+            "afile",
+        ],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("must name a folder"), "{err}");
+    assert_eq!(std::fs::read(d.join("afile")).unwrap(), b"x");
+    let (code, _, err) = mtrc_in(&d, &["experiment", "fig6", "--out", "-"]);
+    assert_eq!(code, 2, "{err}");
+    // Unknown camera, unknown experiment.
+    let (code, _, err) = mtrc_in(
+        &d,
+        &["replay", "rss.mtr", "--camera", "nope", "-o", "r.svg"],
+    );
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = mtrc_in(
+        &d,
+        &["experiment", "fig99", "--map", "rss.mtr", "--out", "o"],
+    );
+    assert_eq!(code, 2, "{err}");
+}
+
+#[test]
+fn threads_are_bounded_and_quiet_verbose_conflict() {
+    let d = scratch("threads");
+    copy_map(&d, "rss.geojson");
+    for cmd in [
+        vec!["compile", "rss.geojson", "-o", "x.mtr"],
+        vec!["bench", "rss.geojson"],
+        vec!["experiment", "fig6", "--quick", "--out", "o"],
+    ] {
+        for bad in ["0", "100000", "-1", "many"] {
+            let mut args = cmd.clone();
+            args.extend(["--threads", bad]);
+            let (code, _, err) = mtrc_in(&d, &args);
+            assert_eq!(code, 2, "{args:?}: {err}");
+            assert!(err.starts_with("error: "), "{args:?}: {err}");
+            if bad != "-1" {
+                assert!(err.contains("from 1 to 512"), "{args:?}: {err}");
+            }
+        }
+    }
+    assert!(!d.join("x.mtr").exists());
+    let (code, _, err) = mtrc_in(&d, &["-q", "-v", "compile", "rss.geojson", "-o", "x.mtr"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("cannot be used with"), "{err}");
+    let (code, _, err) = mtrc_in(&d, &["compile", "rss.geojson", "-o", "x.mtr", "-v", "-q"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!d.join("x.mtr").exists());
+}
+
+#[test]
+fn dash_writes_to_standard_output() {
+    let d = scratch("dash");
+    copy_map(&d, "rss.geojson");
+    // compile: the same bytes as a file, and no file named `-`.
+    let (code, _, err) = mtrc_in(&d, &["compile", "rss.geojson", "-o", "rss.mtr"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = mtrc_in(&d, &["compile", "rss.geojson", "-o", "-"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, std::fs::read(d.join("rss.mtr")).unwrap());
+    assert!(err.contains("free cells"), "statistics go to stderr: {err}");
+    // render: the same picture as a file.
+    let (code, _, err) = mtrc_in(
+        &d,
+        &["render", "rss.mtr", "--layer", "overview", "-o", "o.svg"],
+    );
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = mtrc_in(
+        &d,
+        &[
+            "render",
+            "rss.mtr",
+            "--layer",
+            "overview",
+            "-o",
+            "-",
+            "--output-format",
+            "svg",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, std::fs::read(d.join("o.svg")).unwrap());
+    let (code, out, err) = mtrc_in(
+        &d,
+        &["render", "rss.mtr", "-o", "-", "--output-format", "png"],
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with(b"\x89PNG\r\n\x1a\n"));
+    // render without a format for `-`: a usage error.
+    let (code, _, err) = mtrc_in(&d, &["render", "rss.mtr", "-o", "-"]);
+    assert_eq!(code, 2, "{err}");
+    // replay: an SVG on standard output.
+    let (code, out, err) = mtrc_in(&d, &["replay", "rss.mtr", "--steps", "20", "-o", "-"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.starts_with(b"<svg"),
+        "{}",
+        String::from_utf8_lossy(&out[..out.len().min(80)])
+    );
+    assert!(!d.join("-").exists(), "no file named `-`");
+}
+
+#[test]
+fn every_subcommand_help_has_examples() {
+    let d = scratch("help");
+    for cmd in [
+        "compile",
+        "inspect",
+        "render",
+        "bench",
+        "experiment",
+        "replay",
+        "demo",
+    ] {
+        let (code, out, err) = mtrc_in(&d, &[cmd, "--help"]);
+        assert_eq!(code, 0, "{cmd}: {err}");
+        let out = String::from_utf8(out).unwrap();
+        let ex = out
+            .split("Examples:")
+            .nth(1)
+            .unwrap_or_else(|| panic!("{cmd} --help has no examples:\n{out}"));
+        assert!(
+            ex.lines()
+                .any(|l| l.trim_start().starts_with(&format!("mtrc {cmd}"))),
+            "{cmd}: {ex}"
+        );
+    }
+    let (_, out, _) = mtrc_in(&d, &["compile", "--help"]);
+    assert!(String::from_utf8(out).unwrap().contains(".mesh"));
+}

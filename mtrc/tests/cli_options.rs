@@ -1,0 +1,173 @@
+//! One set of compile options, one set of defaults: `render`, `replay`,
+//! `experiment` and `bench` compile a map exactly as `mtrc compile` does,
+//! with and without options. The oracle is `mtrc compile` itself (and the
+//! library with the documented defaults): each command's own report of
+//! what it compiled must match the `.mtr` file `compile` writes.
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn scratch(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("mtrc-options-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn mtrc_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mtrc"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// (MTRs, interval entries) of the file `mtrc compile MAP OPTS` writes.
+fn compiled(d: &Path, map: &str, opts: &[&str]) -> (u32, u32) {
+    let mut args = vec!["compile", map, "-o", "ref.mtr", "-q"];
+    args.extend(opts);
+    let (code, _, err) = mtrc_in(d, &args);
+    assert_eq!(code, 0, "{err}");
+    let b = std::fs::read(d.join("ref.mtr")).unwrap();
+    let m = mtr_runtime::MtrMap::from_bytes(&b).unwrap();
+    (m.mtr_count(), m.file().entry_count())
+}
+
+/// The number after `key` in `text`.
+fn count_after(text: &str, key: &str) -> u32 {
+    text.split(key)
+        .nth(1)
+        .and_then(|s| s.split(|c: char| !c.is_ascii_digit()).next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no {key:?} in {text}"))
+}
+
+#[test]
+fn the_default_is_the_library_default() {
+    let d = scratch("default");
+    let map = root().join("maps/islands.geojson");
+    let m = mtrc::read::read_map(&map, &Default::default()).unwrap();
+    let c = mtrc::compile::compile(&m, &mtrc::model::CompileParams::default()).unwrap();
+    let (n, _) = compiled(&d, map.to_str().unwrap(), &[]);
+    assert_eq!(n as usize, c.mtrs.len());
+}
+
+#[test]
+fn render_replay_experiment_bench_compile_as_compile_does() {
+    let d = scratch("same");
+    let map = root().join("maps/islands.geojson");
+    let map = map.to_str().unwrap();
+    for opts in [&[][..], &["--lambda", "3"][..], &["--cell-size", "2"][..]] {
+        let (mtrs, entries) = compiled(&d, map, opts);
+        // render: the overview's in-memory compile.
+        let mut a = vec!["-v", "render", map, "--layer", "overview", "-o", "o.png"];
+        a.extend(opts);
+        let (code, _, err) = mtrc_in(&d, &a);
+        assert_eq!(code, 0, "{err}");
+        assert_eq!(
+            count_after(&err, "MA edges, "),
+            mtrs,
+            "render {opts:?}: {err}"
+        );
+        // replay and experiment: the scene compiled for the simulator.
+        let mut a = vec!["-v", "replay", map, "--steps", "5", "-o", "r.svg"];
+        a.extend(opts);
+        let (code, _, err) = mtrc_in(&d, &a);
+        assert_eq!(code, 0, "{err}");
+        assert_eq!(count_after(&err, " s ("), mtrs, "replay {opts:?}: {err}");
+        let mut a = vec![
+            "-v",
+            "experiment",
+            "fig6",
+            "--map",
+            map,
+            "--cameras",
+            "mtr",
+            "--runs",
+            "1",
+            "--steps",
+            "5",
+            "--out",
+            "exp",
+        ];
+        a.extend(opts);
+        let (code, _, err) = mtrc_in(&d, &a);
+        assert_eq!(code, 0, "{err}");
+        assert_eq!(
+            count_after(&err, " s ("),
+            mtrs,
+            "experiment {opts:?}: {err}"
+        );
+        // bench: the entries column of its table.
+        let mut a = vec!["bench", map, "--repeat", "1", "--threads", "1"];
+        a.extend(opts);
+        let (code, out, err) = mtrc_in(&d, &a);
+        assert_eq!(code, 0, "{err}");
+        let row = out
+            .lines()
+            .find(|l| l.starts_with("| islands"))
+            .expect(&out);
+        let cols: Vec<&str> = row.split('|').map(str::trim).collect();
+        assert_eq!(
+            cols[8].parse::<u32>().ok(),
+            Some(entries),
+            "bench {opts:?}: {row}"
+        );
+    }
+}
+
+#[test]
+fn every_compiling_command_takes_every_compile_option() {
+    let d = scratch("accept");
+    let map = root().join("maps/rss.geojson");
+    let map = map.to_str().unwrap();
+    let opts = [
+        "--lambda",
+        "1.5",
+        "--cell-size",
+        "auto",
+        "--threshold",
+        "100",
+        "--obstacle",
+        "light",
+        "--format",
+        "geojson",
+    ];
+    let cmds: Vec<Vec<&str>> = vec![
+        vec!["compile", map, "-o", "x.mtr"],
+        vec!["render", map, "--layer", "ma", "-o", "x.png"],
+        vec!["replay", map, "--steps", "5", "-o", "x.svg"],
+        vec![
+            "experiment",
+            "fig6",
+            "--map",
+            map,
+            "--cameras",
+            "mtr",
+            "--runs",
+            "1",
+            "--steps",
+            "5",
+            "--out",
+            "e",
+        ],
+        vec!["bench", map, "--repeat", "1"],
+    ];
+    for mut c in cmds {
+        c.extend(opts);
+        let (code, _, err) = mtrc_in(&d, &c);
+        assert_eq!(code, 0, "{c:?}: {err}");
+        assert!(
+            err.contains("--cell-size auto: 1 world units per cell"),
+            "{c:?}: {err}"
+        );
+    }
+}

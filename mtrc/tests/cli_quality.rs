@@ -1,0 +1,324 @@
+//! `mtrc compile` refuses a useless result and warns about doubtful ones;
+//! cell-size trouble gets numbers that work and hints that fit the input.
+//!
+//! Oracles: coverage is recounted from the written `.mtr` through the
+//! runtime's loader; the smallest cell size is checked by counting the grid
+//! at it and at 1% less; the suggested one is compiled and its grid read
+//! back from the statistics.
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn scratch(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("mtrc-quality-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn mtrc_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mtrc"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn grid_map(rows: &[&str]) -> String {
+    format!(
+        "type octile\nheight {}\nwidth {}\nmap\n{}\n",
+        rows.len(),
+        rows[0].len(),
+        rows.join("\n")
+    )
+}
+
+/// Covered share of the free cells of a `.mtr` file, counted through the loader.
+fn coverage_of(p: &Path) -> f64 {
+    let b = std::fs::read(p).unwrap();
+    let m = mtr_runtime::MtrMap::from_bytes(&b).unwrap();
+    let cells = m.width() * m.height();
+    let free = (0..cells).filter(|&c| m.is_free(c)).count();
+    let covered = (0..cells)
+        .filter(|&c| m.is_free(c) && m.entries(c).next().is_some())
+        .count();
+    covered as f64 / free as f64
+}
+
+#[test]
+fn no_mtr_is_a_failure_whatever_the_floor() {
+    let d = scratch("none");
+    std::fs::write(d.join("one.map"), grid_map(&["@@@", "@.@", "@@@"])).unwrap();
+    for floor in ["95", "0"] {
+        let (code, _, err) = mtrc_in(
+            &d,
+            &[
+                "compile",
+                "one.map",
+                "-o",
+                "one.mtr",
+                "--min-coverage",
+                floor,
+            ],
+        );
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.contains("no MTR was built") && err.contains("nothing written"),
+            "{err}"
+        );
+        assert!(!d.join("one.mtr").exists());
+    }
+}
+
+#[test]
+fn coverage_below_the_floor_fails_and_writes_nothing() {
+    let d = scratch("low");
+    // A 5×3 room with a pillar in the middle.
+    std::fs::write(d.join("small.map"), grid_map(&[".....", "..@..", "....."])).unwrap();
+    let (code, _, err) = mtrc_in(&d, &["compile", "small.map", "-o", "small.mtr"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!d.join("small.mtr").exists(), "nothing written");
+    assert!(err.contains("below the minimum of 95%"), "{err}");
+    assert!(err.contains("--lambda"), "says what to try: {err}");
+    assert!(
+        !err.contains("--cell-size"),
+        "a grid map's hint leaves out --cell-size: {err}"
+    );
+    // The floor the message offers accepts the file, and the file's own
+    // coverage is what the message said.
+    let offered = err
+        .split("--min-coverage ")
+        .nth(1)
+        .and_then(|s| s.split(')').next())
+        .unwrap_or_else(|| panic!("no floor offered: {err}"))
+        .to_string();
+    let said: f64 = err
+        .split("coverage ")
+        .nth(1)
+        .and_then(|s| s.split('%').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("{err}"));
+    let (code, _, err2) = mtrc_in(
+        &d,
+        &[
+            "compile",
+            "small.map",
+            "-o",
+            "small.mtr",
+            "--min-coverage",
+            &offered,
+        ],
+    );
+    assert_eq!(code, 0, "{err2}");
+    let c = coverage_of(&d.join("small.mtr"));
+    assert!(c < 0.95, "{c}");
+    assert!((100.0 * c - said).abs() < 0.006, "file {c}, message {said}");
+    // A bad floor is a usage error.
+    for bad in ["101", "-1", "lots"] {
+        let (code, _, _) = mtrc_in(
+            &d,
+            &["compile", "small.map", "-o", "x.mtr", "--min-coverage", bad],
+        );
+        assert_eq!(code, 2);
+    }
+}
+
+#[test]
+fn disconnected_free_space_is_a_warning() {
+    let d = scratch("parts");
+    let rows = [
+        ".....@.....",
+        ".....@.....",
+        ".....@.....",
+        ".....@.....",
+        ".....@.....",
+    ];
+    std::fs::write(d.join("two.map"), grid_map(&rows)).unwrap();
+    let (code, _, err) = mtrc_in(&d, &["compile", "two.map", "-o", "two.mtr"]);
+    assert_eq!(code, 0, "{err}");
+    let w: Vec<&str> = err.lines().filter(|l| l.starts_with("warning: ")).collect();
+    assert_eq!(w.len(), 1, "{err}");
+    assert!(
+        w[0].contains("2 parts") && w[0].contains("25 of 50"),
+        "{err}"
+    );
+    // Connected through one gap: no warning.
+    let mut open = rows.map(String::from);
+    open[2].replace_range(5..6, ".");
+    let open: Vec<&str> = open.iter().map(String::as_str).collect();
+    std::fs::write(d.join("one.map"), grid_map(&open)).unwrap();
+    let (code, _, err) = mtrc_in(&d, &["compile", "one.map", "-o", "one.mtr"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("warning:"), "{err}");
+    // -q silences warnings.
+    let (_, _, err) = mtrc_in(&d, &["-q", "compile", "two.map", "-o", "two.mtr"]);
+    assert!(err.is_empty(), "{err}");
+}
+
+fn square_geojson(w: f64, h: f64, hole: Option<[f64; 4]>) -> String {
+    let mut s = format!(
+        r#"{{"type":"FeatureCollection","features":[{{"type":"Feature","properties":{{"role":"boundary"}},"geometry":{{"type":"Polygon","coordinates":[[[0,0],[{w},0],[{w},{h}],[0,{h}],[0,0]]]}}}}"#
+    );
+    if let Some([x0, y0, x1, y1]) = hole {
+        s.push_str(&format!(
+            r#",{{"type":"Feature","properties":{{}},"geometry":{{"type":"Polygon","coordinates":[[[{x0},{y0}],[{x1},{y0}],[{x1},{y1}],[{x0},{y1}],[{x0},{y0}]]]}}}}"#
+        ));
+    }
+    s.push_str("]}");
+    s
+}
+
+fn cells(w: f64, h: f64, cs: f64) -> f64 {
+    (w / cs).ceil() * (h / cs).ceil()
+}
+
+#[test]
+fn too_large_names_a_cell_size_that_fits_and_auto_uses_the_suggestion() {
+    let d = scratch("large");
+    let (w, h) = (10_000.0, 7_000.0);
+    std::fs::write(
+        d.join("big.geojson"),
+        square_geojson(w, h, Some([500.0, 500.0, 9_500.0, 6_500.0])),
+    )
+    .unwrap();
+    let (code, _, err) = mtrc_in(&d, &["compile", "big.geojson", "-o", "big.mtr"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        !err.contains("--threshold") && !err.contains("--obstacle"),
+        "{err}"
+    );
+    let num_after = |key: &str| -> f64 {
+        err.split(key)
+            .nth(1)
+            .and_then(|s| s.split([';', ' ']).next())
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("no {key:?} in {err}"))
+    };
+    let smallest = num_after("the smallest cell size that fits is ");
+    let suggested = num_after("try --cell-size ");
+    let limit = (1u64 << 26) as f64;
+    assert!(cells(w, h, smallest) <= limit, "{smallest} fits");
+    assert!(
+        cells(w, h, smallest * 0.99) > limit,
+        "{smallest} is the smallest"
+    );
+    assert!(suggested >= smallest);
+    let grid = err
+        .split(&format!("--cell-size {suggested} ("))
+        .nth(1)
+        .and_then(|s| s.split(" cells").next())
+        .unwrap_or_else(|| panic!("{err}"))
+        .to_string();
+    // The suggestion compiles, to the grid the message named.
+    let (code, out, err) = mtrc_in(
+        &d,
+        &[
+            "compile",
+            "big.geojson",
+            "-o",
+            "big.mtr",
+            "--cell-size",
+            &suggested.to_string(),
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let (gw, gh) = grid.split_once('x').unwrap();
+    assert!(
+        out.contains(&format!("{gw} × {gh} cells of {suggested} world units")),
+        "{out}"
+    );
+    let manual = std::fs::read(d.join("big.mtr")).unwrap();
+    // auto: the same file, and it says what it chose.
+    let (code, _, err) = mtrc_in(
+        &d,
+        &[
+            "compile",
+            "big.geojson",
+            "-o",
+            "auto.mtr",
+            "--cell-size",
+            "auto",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains(&format!(
+            "--cell-size auto: {suggested} world units per cell ({grid} cells)"
+        )),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(d.join("auto.mtr")).unwrap(), manual);
+    // auto on a map that fits: cell size 1.
+    std::fs::write(d.join("small.geojson"), square_geojson(30.0, 20.0, None)).unwrap();
+    let (code, out, err) = mtrc_in(
+        &d,
+        &[
+            "compile",
+            "small.geojson",
+            "-o",
+            "s.mtr",
+            "--cell-size",
+            "auto",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("30 × 20 cells of 1 world units"), "{out}");
+}
+
+#[test]
+fn overflowing_coordinates_get_a_plain_message() {
+    let d = scratch("overflow");
+    std::fs::write(d.join("huge.geojson"), square_geojson(1e308, 1e308, None)).unwrap();
+    let (code, _, err) = mtrc_in(&d, &["compile", "huge.geojson", "-o", "h.mtr"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("out of range"), "{err}");
+    assert!(!err.contains("18446744073709551615"), "{err}");
+    // Finite but absurd: said in world units, with a cell size that fits.
+    std::fs::write(d.join("wide.geojson"), square_geojson(1e30, 1.0, None)).unwrap();
+    let (code, _, err) = mtrc_in(&d, &["compile", "wide.geojson", "-o", "h.mtr"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!err.contains("18446744073709551615"), "{err}");
+    assert!(
+        err.contains("world units") && err.contains("try --cell-size"),
+        "{err}"
+    );
+}
+
+#[test]
+fn hints_name_only_options_that_apply() {
+    let d = scratch("hints");
+    std::fs::write(d.join("room.geojson"), square_geojson(30.0, 20.0, None)).unwrap();
+    let (code, _, err) = mtrc_in(
+        &d,
+        &[
+            "compile",
+            "room.geojson",
+            "-o",
+            "r.mtr",
+            "--cell-size",
+            "1e9",
+        ],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no free cells"), "{err}");
+    assert!(err.contains("--cell-size"), "{err}");
+    assert!(
+        !err.contains("--threshold") && !err.contains("--obstacle"),
+        "{err}"
+    );
+    // An all-dark bitmap: the bitmap options, not the cell size.
+    let mut pgm = b"P5 4 4 255\n".to_vec();
+    pgm.extend([0u8; 16]);
+    std::fs::write(d.join("dark.pgm"), pgm).unwrap();
+    let (code, _, err) = mtrc_in(&d, &["compile", "dark.pgm", "-o", "d.mtr"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--threshold") && err.contains("--obstacle"),
+        "{err}"
+    );
+    assert!(!err.contains("--cell-size"), "{err}");
+}
