@@ -18,7 +18,7 @@ fi
 
 # The embedded map and its expected values must match the host's runtime.
 cargo test -q --release -p mtr-tests --test firmware_expected
-# ... and so must the planner's golden digest (engineer D).
+# ... and so must the planner's golden digest.
 cargo test -q --release -p mtr-tests --test planner_firmware
 
 (cd firmware && cargo build --release)

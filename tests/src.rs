@@ -3,24 +3,32 @@
 //! This library holds only helpers shared by them: [`Rng`], a small
 //! deterministic xorshift64 generator (same numbers on every machine, no
 //! dependency), with samplers for adversarial floats, and
-//! [`external_maps_dir`], where the shared set of third-party maps lives.
+//! [`external_maps_dir`], where the shared set of third-party maps lives
+//! (a test that needs it fails, saying so, where it is missing).
 
 use std::path::PathBuf;
 
-/// The shared external map set (`$MTR_EXTERNAL_MAPS`, else
-/// `../shared/maps/external` beside the repository, else
-/// `/work/shared/maps/external`), if it exists on this machine. Tests that
-/// use it skip, saying so, where it is absent; the project's own copies in
-/// `maps/external/` are always tested.
-pub fn external_maps_dir() -> Option<PathBuf> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let candidates = [
-        std::env::var_os("MTR_EXTERNAL_MAPS").map(PathBuf::from),
-        Some(root.join("../shared/maps/external")),
-        Some(root.join("../../shared/maps/external")),
-        Some(PathBuf::from("/work/shared/maps/external")),
-    ];
-    candidates.into_iter().flatten().find(|p| p.is_dir())
+/// The shared external map set: `$MTR_EXTERNAL_MAPS` if set, else
+/// `../shared/maps/external` beside the repository (where CI has it).
+///
+/// # Panics
+/// When that folder does not exist, with a message saying where it was
+/// looked for and how to provide it: the tests that use it fail rather than
+/// pass without having run. The project's own copies in `maps/external/`
+/// need no set-up.
+pub fn external_maps_dir() -> PathBuf {
+    let dir = match std::env::var_os("MTR_EXTERNAL_MAPS") {
+        Some(d) => PathBuf::from(d),
+        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/maps/external"),
+    };
+    assert!(
+        dir.is_dir(),
+        "the shared external map set is missing: no folder {}; put the set at \
+         ../shared/maps/external beside the repository (as CI does) or set \
+         MTR_EXTERNAL_MAPS to its folder",
+        dir.display()
+    );
+    dir
 }
 
 /// Every file one folder below `dir` (the external set keeps each source

@@ -1,4 +1,4 @@
-//! Line of sight on the occupancy grid, the team's rule:
+//! Line of sight on the occupancy grid, the project's grid rule:
 //!
 //! > a segment is blocked iff it passes through the interior of a blocked
 //! > cell, or through a grid vertex where the two diagonally opposite cells

@@ -1,4 +1,4 @@
-//! `MtrMap::line_of_sight` against an independent oracle: the team's rule
+//! `MtrMap::line_of_sight` against an independent oracle: the project's grid rule
 //! evaluated cell by cell and vertex by vertex in exact integer arithmetic
 //! (segment/open-square clipping; quadrant sides from corner cross
 //! products), on random grids and random segments whose endpoints lie on

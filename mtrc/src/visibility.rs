@@ -5,7 +5,7 @@
 //! Out: [`Visibility::los`]`(a, b) -> bool`, pure line of sight (no range, no
 //! view angle: those are applied at run time).
 //!
-//! **Grid maps** ([`grid_los`]) follow the team rule, which the runtime
+//! **Grid maps** ([`grid_los`]) follow the grid rule, which the runtime
 //! implements independently: *a segment is blocked iff it passes through the
 //! interior of a blocked cell, or through a grid vertex where the two
 //! diagonally opposite cells on either side of the segment are both blocked*.

@@ -103,7 +103,7 @@ pub fn in_cone(cam: &Pose, view: &View, p: V2) -> bool {
     a <= view.angle * 0.5
 }
 
-/// A plain occupancy grid with its own implementation of the team's grid
+/// A plain occupancy grid with its own implementation of the project's grid
 /// visibility rule. Used for unit-test scenes only; experiments run on
 /// [`MtrEnv`], and a test checks the two rules agree.
 #[derive(Clone, Debug)]
@@ -171,7 +171,7 @@ impl Env for GridEnv {
     /// meets the open interior of a blocked cell (or leaves the grid), or
     /// its closed extent passes exactly through a vertex whose two cells on
     /// either side of the segment (a diagonal pair) are both blocked — the
-    /// team's rule as `mtr_runtime`'s loader documents it, implemented
+    /// project's grid rule as `mtr_runtime`'s loader documents it, implemented
     /// independently (a workspace test compares the two).
     fn line_of_sight(&self, a: V2, b: V2) -> bool {
         let s = self.cell_size as f64;

@@ -55,7 +55,7 @@ pub struct FlockParams {
 impl FlockParams {
     /// Defaults (see `docs/design/sim.md`): the relative weights of the
     /// lab's shepherding simulator (separation 1, cohesion 5, alignment 3,
-    /// obstacle 10; domain-anchors §1.5) rescaled to our bounded,
+    /// obstacle 10) rescaled to our bounded,
     /// velocity-unit terms.
     pub fn new(count: u32, max_speed: f32) -> FlockParams {
         FlockParams {

@@ -38,9 +38,7 @@ fn main() {
         .skip(1)
         .filter(|a| !a.starts_with('-'))
         .collect();
-    let dir = std::env::var_os("MTR_EXTERNAL_MAPS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("/work/shared/maps/external"));
+    let dir = mtr_tests::external_maps_dir();
     let mut maps: Vec<PathBuf> = std::fs::read_dir(&dir)
         .into_iter()
         .flatten()

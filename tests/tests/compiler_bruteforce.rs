@@ -21,8 +21,8 @@
 //!
 //! Maps: the bundled `maps/` and `maps/external/` copies. To check another
 //! directory (e.g. the full external set), set `MTR_CHECK_DIRS=dir1:dir2` and
-//! run `cargo test --release -p mtr-tests --test compiler_bruteforce -- --nocapture`;
-//! without it that test prints that it was skipped.
+//! run `cargo test --release -p mtr-tests --test compiler_bruteforce -- --ignored --nocapture`
+//! (the test is ignored by default and fails if run without the variable).
 use mtrc::compile::compile;
 use mtrc::map::{Grid, Map, Point};
 use mtrc::model::{CompileParams, Compiled};
@@ -378,7 +378,7 @@ fn check_file(path: &Path, full_determinism: bool) -> Result<String, String> {
         // Every map the readers accept must compile.
         Err(e) => return Err(format!("{}: not compiled: {e}", path.display())),
     };
-    // Issue 3's bar: at least 98% of the free cells are in some MTR.
+    // The coverage goal: at least 98% of the free cells are in some MTR.
     if c.stats.coverage() < MIN_COVERAGE {
         return Err(format!(
             "{}: coverage {:.2}% is below {:.0}%",
@@ -463,6 +463,7 @@ fn bundled_maps() {
 }
 
 #[test]
+#[ignore = "opt-in: set MTR_CHECK_DIRS=dir1:dir2 and run with --ignored"]
 fn directories_from_env() {
     match std::env::var("MTR_CHECK_DIRS") {
         Ok(v) => {
@@ -473,9 +474,7 @@ fn directories_from_env() {
                 .collect();
             run_dirs(&dirs, false);
         }
-        Err(_) => {
-            println!("SKIPPED: set MTR_CHECK_DIRS=dir1:dir2 to brute-force check the maps there")
-        }
+        Err(_) => panic!("set MTR_CHECK_DIRS=dir1:dir2 to brute-force check the maps there"),
     }
 }
 

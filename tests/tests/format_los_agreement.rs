@@ -1,5 +1,5 @@
 //! The runtime's line of sight (`mtr_runtime`, fixed-point walk) and the
-//! compiler's (`mtrc::visibility::grid_los`, f64 DDA) implement the team's
+//! compiler's (`mtrc::visibility::grid_los`, f64 DDA) implement the project's
 //! grid rule independently. On the queries the compiler makes (cell centre
 //! to cell centre, and cell centre to points along the segment between two
 //! centres) they must agree. (Where the rule is silent they differ in

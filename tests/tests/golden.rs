@@ -208,13 +208,10 @@ fn golden_bundled_maps() {
 /// Every external map file the readers accept (all formats, default
 /// options; `TooLarge` ones at a coarser cell size as in
 /// `readers_external.rs`): compile → write → load → every lookup equals the
-/// compiler's result. Skipped where the shared map set is absent.
+/// compiler's result. Fails, saying so, where the shared map set is absent.
 #[test]
 fn roundtrip_every_external_map() {
-    let Some(dir) = mtr_tests::external_maps_dir() else {
-        eprintln!("no shared external maps here; skipping");
-        return;
-    };
+    let dir = mtr_tests::external_maps_dir();
     let mut files = mtr_tests::external_map_files(&dir);
     files.retain(|p| p.extension().is_some_and(|e| e != "md" && e != "mesh"));
     let mut done = 0;

@@ -8,7 +8,8 @@
 //! the distance field's features are at the stated distance.
 //!
 //! Maps: the project's `maps/` (if present) and the shared external set
-//! (`../shared/maps/external` or `$MTR_EXTERNAL_MAPS`, skipped where absent).
+//! (`../shared/maps/external` or `$MTR_EXTERNAL_MAPS`; the test fails, saying so,
+//! where it is absent).
 //! Grids above 300 000 cells are skipped to keep the debug-mode test short;
 //! the benchmark (`docs/benchmarks/medial-axis.md`) runs them all.
 use mtrc::distance::distance_transform;
@@ -41,9 +42,7 @@ fn map_files() -> Vec<PathBuf> {
         rec(dir, depth, &mut files);
     };
     walk(&root.join("maps"), 2);
-    if let Some(d) = ext_dir {
-        walk(&d, 1);
-    }
+    walk(&ext_dir, 1);
     files.sort();
     files
 }
@@ -237,10 +236,10 @@ fn check(name: &str, g: &Grid, ma: &MedialAxis, params: &MaParams) {
 #[test]
 fn medial_axis_of_every_map() {
     let files = map_files();
-    if files.is_empty() {
-        eprintln!("no maps here; skipping");
-        return;
-    }
+    assert!(
+        !files.is_empty(),
+        "no maps found under maps/ or the shared set"
+    );
     let params = MaParams::default();
     let mut done = 0;
     for f in &files {

@@ -1,7 +1,7 @@
 //! Every file in the shared external map set reads without error (all its
 //! formats are supported) and renders.
-//! Runs only where `../shared/maps/external` (or `$MTR_EXTERNAL_MAPS`) exists;
-//! the project's own copies in `maps/external/` are checked by
+//! Needs `../shared/maps/external` (or `$MTR_EXTERNAL_MAPS`) and fails,
+//! saying so, where it is missing; the project's own copies in `maps/external/` are checked by
 //! `readers_bundled.rs` unconditionally.
 use mtrc::read::{ReadOptions, read_map};
 
@@ -43,10 +43,7 @@ fn render_smoke(m: &mtrc::map::Map) {
 
 #[test]
 fn every_external_map_reads() {
-    let Some(dir) = mtr_tests::external_maps_dir() else {
-        eprintln!("no shared external maps here; skipping");
-        return;
-    };
+    let dir = mtr_tests::external_maps_dir();
     let files = mtr_tests::external_map_files(&dir);
     let mut read = 0;
     for f in &files {
@@ -81,10 +78,7 @@ fn every_external_map_reads() {
 /// mesh reader on real data.
 #[test]
 fn polygonised_arena_rasterizes_to_the_original_grid() {
-    let Some(dir) = mtr_tests::external_maps_dir() else {
-        eprintln!("no shared external maps here; skipping");
-        return;
-    };
+    let dir = mtr_tests::external_maps_dir();
     let o = ReadOptions::default();
     let grid = read_map(&dir.join("kei18-mapf-ir/arena.map"), &o)
         .unwrap()

@@ -1,4 +1,4 @@
-//! The golden planner scenario (`mtr_runtime::scenario`, engineer D): the
+//! The golden planner scenario (`mtr_runtime::scenario`): the
 //! camera poses of 300 frames, digested, must equal the host's digest.
 use super::Failure;
 use super::planner_expected::{DIGEST, FRAMES};
