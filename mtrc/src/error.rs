@@ -73,20 +73,24 @@ pub enum ReadError {
 }
 
 /// Optional advice appended to a [`ReadError::TooLarge`] message.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Hint {
     /// No advice.
     None,
     /// A coarser cell size would do (maps rasterized at a cell size).
-    CellSize {
-        /// The smallest cell size whose grid fits the limit. [Unit: world units]
-        smallest: f64,
-        /// A round cell size at least `smallest` whose grid has at most
-        /// [`crate::raster::SUGGESTED_CELLS`] cells. [Unit: world units]
-        suggested: f64,
-        /// The grid at `suggested`, width × height. [Unit: cells]
-        grid: (u64, u64),
-    },
+    CellSize(Box<CellSizeAdvice>),
+}
+
+/// Cell sizes that would make a too-large map fit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellSizeAdvice {
+    /// The smallest cell size whose grid fits the limit. [Unit: world units]
+    pub smallest: f64,
+    /// A round cell size at least `smallest` whose grid has at most
+    /// [`crate::raster::SUGGESTED_CELLS`] cells. [Unit: world units]
+    pub suggested: f64,
+    /// The grid at `suggested`, width × height. [Unit: cells]
+    pub grid: (u64, u64),
 }
 
 impl Hint {
@@ -94,7 +98,7 @@ impl Hint {
     pub fn suggested_cell_size(&self) -> Option<f64> {
         match self {
             Hint::None => None,
-            Hint::CellSize { suggested, .. } => Some(*suggested),
+            Hint::CellSize(a) => Some(a.suggested),
         }
     }
 }
@@ -103,17 +107,13 @@ impl fmt::Display for Hint {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Hint::None => Ok(()),
-            Hint::CellSize {
-                smallest,
-                suggested,
-                grid,
-            } => write!(
+            Hint::CellSize(a) => write!(
                 f,
                 "; the smallest cell size that fits is {}; try --cell-size {} ({}x{} cells) or --cell-size auto",
-                number(*smallest),
-                number(*suggested),
-                grid.0,
-                grid.1
+                number(a.smallest),
+                number(a.suggested),
+                a.grid.0,
+                a.grid.1
             ),
         }
     }

@@ -248,7 +248,7 @@ mod tests {
                 rng ^= rng << 13;
                 rng ^= rng >> 7;
                 rng ^= rng << 17;
-                *b = rng % 3 == 0;
+                *b = rng.is_multiple_of(3);
             }
             let comps = components(&g, |i| !g.blocked[i]);
             // Brute force: label = min index reachable, by relaxation to a fixed point.

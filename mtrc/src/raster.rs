@@ -326,11 +326,11 @@ pub fn cell_size_hint(lo: Point, hi: Point) -> Option<Hint> {
     }
     let suggested = round_sizes_from(smallest).find(|&c| fits(lo, hi, c, SUGGESTED_CELLS))?;
     let (w, h) = frame_size(lo, hi, suggested);
-    Some(Hint::CellSize {
+    Some(Hint::CellSize(Box::new(crate::error::CellSizeAdvice {
         smallest,
         suggested,
         grid: (w as u64, h as u64),
-    })
+    })))
 }
 
 /// Grid placement for a box: origin rounded down, size rounded up, checked
@@ -346,7 +346,7 @@ pub(crate) fn frame_of_box(
 ) -> Result<(Point, u32, u32), ReadError> {
     if let Some(v) = [lo[0], lo[1], hi[0], hi[1]]
         .into_iter()
-        .find(|v| !(v.abs() <= MAX_COORD))
+        .find(|v| v.is_nan() || v.abs() > MAX_COORD)
     {
         return Err(ReadError::inn(
             name,
@@ -360,9 +360,9 @@ pub(crate) fn frame_of_box(
     let r0 = (lo[1] / cs).floor();
     let (w, h) = frame_size(lo, hi, cs);
     let cells = w * h;
-    if !(cells <= crate::read::MAX_CELLS as f64) {
+    if cells.is_nan() || cells > crate::read::MAX_CELLS as f64 {
         let hint = cell_size_hint(lo, hi).unwrap_or(Hint::None);
-        if !(w <= u32::MAX as f64 && h <= u32::MAX as f64) {
+        if w > u32::MAX as f64 || h > u32::MAX as f64 {
             // Too large to count in cells: say it in world units.
             return Err(ReadError::inn(
                 name,
@@ -552,14 +552,14 @@ mod tests {
             ([0.5, 0.5], [8192.5, 8193.0]),
         ];
         for (lo, hi) in boxes {
-            let Some(Hint::CellSize {
+            let Some(Hint::CellSize(a)) = cell_size_hint(lo, hi) else {
+                panic!("no hint for {lo:?}..{hi:?}");
+            };
+            let crate::error::CellSizeAdvice {
                 smallest,
                 suggested,
                 grid,
-            }) = cell_size_hint(lo, hi)
-            else {
-                panic!("no hint for {lo:?}..{hi:?}");
-            };
+            } = *a;
             let cells = |cs: f64| {
                 let w = ((hi[0] / cs).ceil() - (lo[0] / cs).floor()).max(1.0);
                 let h = ((hi[1] / cs).ceil() - (lo[1] / cs).floor()).max(1.0);
