@@ -146,6 +146,13 @@ fn input_problems_exit_2() {
     assert_eq!(std::fs::read(d.join("afile")).unwrap(), b"x");
     let (code, _, err) = mtrc_in(&d, &["experiment", "fig6", "--out", "-"]);
     assert_eq!(code, 2, "{err}");
+    for out in ["afile", "-"] {
+        let (code, _, err) = mtrc_in(&d, &["demo", "--out", out]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("must name a folder"), "{err}");
+    }
+    assert_eq!(std::fs::read(d.join("afile")).unwrap(), b"x");
+    assert!(!d.join("-").exists());
     // Unknown camera, unknown experiment.
     let (code, _, err) = mtrc_in(
         &d,

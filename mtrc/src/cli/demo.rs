@@ -24,6 +24,12 @@ pub struct Args {
 pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
     let t0 = Instant::now();
     let out = &a.out;
+    if super::is_stdout(out) || (out.exists() && !out.is_dir()) {
+        return Err(super::bad_input(anyhow::anyhow!(
+            "{}: --out must name a folder (the demo writes several files)",
+            out.display()
+        )));
+    }
     std::fs::create_dir_all(out.join("maps"))
         .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
     println!("MTR camera demo — following a group of targets among obstacles (Vo & Lien 2010).\n");
