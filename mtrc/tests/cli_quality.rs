@@ -322,3 +322,78 @@ fn hints_name_only_options_that_apply() {
     );
     assert!(!err.contains("--cell-size"), "{err}");
 }
+
+#[test]
+fn a_large_uncovered_patch_is_a_warning_that_says_where() {
+    let d = scratch("patch");
+    let rows = [
+        "@@..@...............",
+        "....................",
+        "...@.....@.......@..",
+        "......@.............",
+        "@...@...............",
+        "@..............@....",
+        "............@.......",
+        ".........@..........",
+        ".......@.@......@@@.",
+        "...@..@.......@.....",
+    ];
+    std::fs::write(d.join("p.map"), grid_map(&rows)).unwrap();
+    let (code, _, err) = mtrc_in(
+        &d,
+        &["compile", "p.map", "-o", "p.mtr", "--min-coverage", "0"],
+    );
+    assert_eq!(code, 0, "{err}");
+    // The oracle: the largest 4-connected patch of uncovered free cells of
+    // the written file, by a flood fill over the loader's answers.
+    let b = std::fs::read(d.join("p.mtr")).unwrap();
+    let m = mtr_runtime::MtrMap::from_bytes(&b).unwrap();
+    let (w, h) = (m.width() as i64, m.height() as i64);
+    let open = |c: i64, r: i64| {
+        c >= 0 && r >= 0 && c < w && r < h && {
+            let i = (r * w + c) as u32;
+            m.is_free(i) && m.entries(i).next().is_none()
+        }
+    };
+    let mut seen = vec![false; (w * h) as usize];
+    let mut best: (usize, [i64; 4]) = (0, [0; 4]);
+    for start in 0..w * h {
+        let (c0, r0) = (start % w, start / w);
+        if seen[start as usize] || !open(c0, r0) {
+            continue;
+        }
+        let mut stack = vec![(c0, r0)];
+        seen[start as usize] = true;
+        let (mut n, mut bb) = (0, [c0, r0, c0, r0]);
+        while let Some((c, r)) = stack.pop() {
+            n += 1;
+            bb = [bb[0].min(c), bb[1].min(r), bb[2].max(c), bb[3].max(r)];
+            for (x, y) in [(c + 1, r), (c - 1, r), (c, r + 1), (c, r - 1)] {
+                if open(x, y) && !seen[(y * w + x) as usize] {
+                    seen[(y * w + x) as usize] = true;
+                    stack.push((x, y));
+                }
+            }
+        }
+        if n > best.0 {
+            best = (n, bb);
+        }
+    }
+    let (n, bb) = best;
+    assert!(n >= 9, "the map has a patch worth a warning ({n} cells)");
+    let o = m.origin();
+    let cs = f64::from(m.cell_size());
+    let want = format!(
+        "{n} free cells ({:.1}% of the free space) in one place, x {}..{}, y {}..{}",
+        100.0 * n as f64 / (0..(w * h) as u32).filter(|&i| m.is_free(i)).count() as f64,
+        f64::from(o[0]) + bb[0] as f64 * cs,
+        f64::from(o[0]) + (bb[2] + 1) as f64 * cs,
+        f64::from(o[1]) + bb[1] as f64 * cs,
+        f64::from(o[1]) + (bb[3] + 1) as f64 * cs,
+    );
+    let warnings: Vec<&str> = err.lines().filter(|l| l.starts_with("warning: ")).collect();
+    assert!(
+        warnings.iter().any(|l| l.contains(&want)),
+        "want {want:?} in {err}"
+    );
+}
