@@ -295,16 +295,19 @@ pub struct CompileArgs {
 }
 
 impl Default for CompileArgs {
+    /// The defaults the command line gives when no option is passed (taken
+    /// from the argument definitions themselves, so there is one place for
+    /// them).
     fn default() -> Self {
-        CompileArgs {
-            lambda: mtrc::model::CompileParams::default().lambda,
-            read: MapArgs {
-                cell_size: None,
-                threshold: 128,
-                obstacle: ObstacleSide::Dark,
-                format: None,
-            },
+        #[derive(clap::Parser)]
+        struct Defaults {
+            #[command(flatten)]
+            compile: CompileArgs,
         }
+        use clap::Parser as _;
+        Defaults::try_parse_from(["mtrc"])
+            .map(|d| d.compile)
+            .unwrap_or_else(|e| unreachable!("compile options without defaults: {e}"))
     }
 }
 
@@ -550,5 +553,30 @@ pub fn exit_code(e: &anyhow::Error) -> i32 {
         2
     } else {
         1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn compile_defaults_are_the_library_defaults() {
+        let d = CompileArgs::default();
+        assert_eq!(d.lambda, mtrc::model::CompileParams::default().lambda);
+        assert_eq!(d.read.read_options(), mtrc::read::ReadOptions::default());
+        assert_eq!(d.read.cell_size, None);
+    }
+
+    #[test]
+    fn threads_and_cell_size_parse() {
+        assert_eq!(parse_threads("1"), Ok(1));
+        assert_eq!(parse_threads("512"), Ok(512));
+        assert!(parse_threads("0").is_err() && parse_threads("513").is_err());
+        assert_eq!(parse_cell_size("auto"), Ok(CellSizeArg::Auto));
+        assert_eq!(parse_cell_size("0.5"), Ok(CellSizeArg::Units(0.5)));
+        for bad in ["0", "-1", "nan", "inf", "x"] {
+            assert!(parse_cell_size(bad).is_err(), "{bad}");
+        }
     }
 }
