@@ -73,20 +73,59 @@ pub enum ReadError {
 }
 
 /// Optional advice appended to a [`ReadError::TooLarge`] message.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Hint {
     /// No advice.
     None,
-    /// Suggest a coarser cell size (polygon maps).
-    CellSize,
+    /// A coarser cell size would do (maps rasterized at a cell size).
+    CellSize(Box<CellSizeAdvice>),
+}
+
+/// Cell sizes that would make a too-large map fit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellSizeAdvice {
+    /// The smallest cell size whose grid fits the limit. [Unit: world units]
+    pub smallest: f64,
+    /// A round cell size at least `smallest` whose grid has at most
+    /// [`crate::raster::SUGGESTED_CELLS`] cells. [Unit: world units]
+    pub suggested: f64,
+    /// The grid at `suggested`, width × height. [Unit: cells]
+    pub grid: (u64, u64),
+}
+
+impl Hint {
+    /// The suggested cell size, if the hint has one.
+    pub fn suggested_cell_size(&self) -> Option<f64> {
+        match self {
+            Hint::None => None,
+            Hint::CellSize(a) => Some(a.suggested),
+        }
+    }
 }
 
 impl fmt::Display for Hint {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Hint::None => Ok(()),
-            Hint::CellSize => f.write_str("; use a larger cell size (--cell-size)"),
+            Hint::CellSize(a) => write!(
+                f,
+                "; the smallest cell size that fits is {}; try --cell-size {} ({}x{} cells) or --cell-size auto",
+                number(a.smallest),
+                number(a.suggested),
+                a.grid.0,
+                a.grid.1
+            ),
         }
+    }
+}
+
+/// `v` as written in a message: plain decimals, or `1.5e22` style for very
+/// large or small magnitudes (both read back as the same `f64`).
+pub fn number(v: f64) -> String {
+    if v != 0.0 && !(1e-6..1e15).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
     }
 }
 
@@ -99,6 +138,13 @@ impl ReadError {
             | ReadError::In { file, .. }
             | ReadError::Unsupported { file, .. }
             | ReadError::TooLarge { file, .. } => file,
+        }
+    }
+    /// The cell size a [`ReadError::TooLarge`] suggests, if any.
+    pub fn suggested_cell_size(&self) -> Option<f64> {
+        match self {
+            ReadError::TooLarge { hint, .. } => hint.suggested_cell_size(),
+            _ => None,
         }
     }
     /// Line and column, for errors at a text position.
