@@ -1,4 +1,8 @@
-//! Line of sight on the occupancy grid, the team's rule:
+//! Line of sight on the occupancy grid: the one visibility rule of the
+//! project. The compiler computes every stored interval with it (through
+//! [`Occupancy`] on its own grid) and the runtime's [`crate::sees`] judges
+//! with it, so what a cell is said to see is what the camera will see.
+//! The rule:
 //!
 //! > a segment is blocked iff it passes through the interior of a blocked
 //! > cell, or through a grid vertex where the two diagonally opposite cells
@@ -21,7 +25,8 @@
 //! Which grid line comes next, and whether a vertical and a horizontal line
 //! are crossed at the same instant (a vertex), are decided by exact integer
 //! cross-multiplication, so ties at vertices are exact, never a float
-//! accident. Cost O(cells crossed), no allocation.
+//! accident. Cost O(cells crossed), no allocation. Generic over
+//! [`Occupancy`] (monomorphised, so the loaded map pays nothing for it).
 #![deny(
     clippy::indexing_slicing,
     clippy::arithmetic_side_effects,
@@ -37,26 +42,92 @@ use crate::map::MtrMap;
 const FRAC_BITS: u32 = 14;
 /// One cell in fixed point.
 const ONE: i64 = 1 << FRAC_BITS;
+/// Largest grid side the fixed-point walk accepts (the `.mtr` loader
+/// checks the same bound). [Unit: cells]
+pub const MAX_SIDE: u32 = 1 << 16;
+
+/// The occupancy grid the rule walks over. [`MtrMap`] is one (the loaded
+/// file); the compiler implements it over its own grid before any file
+/// exists, so both ask this module, and nothing else, whether a segment is
+/// blocked.
+pub trait Occupancy {
+    /// Grid columns. [Unit: cells]
+    fn grid_width(&self) -> u32;
+    /// Grid rows. [Unit: cells]
+    fn grid_height(&self) -> u32;
+    /// World position of the outer corner of cell (0, 0). [Unit: world units]
+    fn grid_origin(&self) -> [f32; 2];
+    /// Side of one square cell. [Unit: world units]
+    fn grid_cell_size(&self) -> f32;
+    /// Is cell `(c, r)` blocked? Only called with `c < grid_width()` and
+    /// `r < grid_height()`.
+    fn cell_blocked(&self, c: u32, r: u32) -> bool;
+}
+
+impl Occupancy for MtrMap<'_> {
+    #[inline]
+    fn grid_width(&self) -> u32 {
+        self.width()
+    }
+    #[inline]
+    fn grid_height(&self) -> u32 {
+        self.height()
+    }
+    #[inline]
+    fn grid_origin(&self) -> [f32; 2] {
+        self.origin()
+    }
+    #[inline]
+    fn grid_cell_size(&self) -> f32 {
+        self.cell_size()
+    }
+    #[inline]
+    fn cell_blocked(&self, c: u32, r: u32) -> bool {
+        // In range: c < w, r < h, and w·h fits u32 (checked at load).
+        #[allow(clippy::arithmetic_side_effects)]
+        let idx = r * self.width() + c;
+        !self.is_free(idx)
+    }
+}
 
 impl MtrMap<'_> {
     /// `true` when the segment from `a` to `b` (world units) is not blocked
     /// under the grid rule (module docs). `false` for NaN / infinite input
     /// or an endpoint outside the grid.
     pub fn line_of_sight(&self, a: [f32; 2], b: [f32; 2]) -> bool {
-        let (Some(p), Some(q)) = (self.fixed_of(a), self.fixed_of(b)) else {
-            return false;
-        };
-        self.los_fixed(p, q)
+        line_of_sight(self, a, b)
     }
+}
 
+/// The grid rule (module docs) on any [`Occupancy`]: `true` when the
+/// segment from `a` to `b` (world units) is not blocked. `false` for NaN /
+/// infinite input, an endpoint outside the grid, or a grid side above
+/// [`MAX_SIDE`]. Never panics, never allocates.
+pub fn line_of_sight<G: Occupancy + ?Sized>(grid: &G, a: [f32; 2], b: [f32; 2]) -> bool {
+    if grid.grid_width() > MAX_SIDE || grid.grid_height() > MAX_SIDE {
+        return false;
+    }
+    let w = Walk { g: grid };
+    let (Some(p), Some(q)) = (w.fixed_of(a), w.fixed_of(b)) else {
+        return false;
+    };
+    w.los_fixed(p, q)
+}
+
+/// The walk over one grid.
+struct Walk<'g, G: ?Sized> {
+    g: &'g G,
+}
+
+impl<G: Occupancy + ?Sized> Walk<'_, G> {
     /// Grid coordinates in fixed point, or `None` outside `[0, W] × [0, H]`.
     fn fixed_of(&self, p: [f32; 2]) -> Option<[i64; 2]> {
-        let o = self.origin();
-        let cs = self.cell_size();
+        let o = self.g.grid_origin();
+        let cs = self.g.grid_cell_size();
         let fx = (p[0] - o[0]) / cs;
         let fy = (p[1] - o[1]) / cs;
-        let w = self.width() as f32;
-        let h = self.height() as f32;
+        let w = self.g.grid_width() as f32;
+        let h = self.g.grid_height() as f32;
         if !(fx >= 0.0 && fy >= 0.0 && fx <= w && fy <= h) {
             return None;
         }
@@ -69,13 +140,14 @@ impl MtrMap<'_> {
     /// Blocked cell test with outside = blocked.
     #[inline]
     fn blocked_at(&self, c: i64, r: i64) -> bool {
-        if c < 0 || r < 0 || c >= i64::from(self.width()) || r >= i64::from(self.height()) {
+        if c < 0
+            || r < 0
+            || c >= i64::from(self.g.grid_width())
+            || r >= i64::from(self.g.grid_height())
+        {
             return true;
         }
-        // In range: c < w, r < h, and w·h fits u32 (checked at load).
-        #[allow(clippy::arithmetic_side_effects)]
-        let idx = r as u32 * self.width() + c as u32;
-        !self.is_free(idx)
+        self.g.cell_blocked(c as u32, r as u32)
     }
 
     /// The vertex rule at grid vertex `(k, l)` for direction `(dx, dy)`.

@@ -593,7 +593,7 @@ mod tests {
         let poly = vec![[1.5, 1.5], [5.0, 1.5], [5.0, 5.5]];
         let seeds: Vec<u32> = vec![11, 12, 13, 14, 15];
         let label = retraction_labels(&g, core::slice::from_ref(&seeds));
-        let vis = Visibility::Grid(crate::visibility::GridLos::new(&g));
+        let vis = Visibility::new(&g);
         let mut sc = Scratch::new(g.len());
         let (cells, counts) = expand_edge(
             &g,
@@ -643,7 +643,7 @@ mod tests {
         let poly = vec![[1.5, 1.5], [11.5, 1.5]];
         let seeds: Vec<u32> = (14..=24).collect();
         let label = retraction_labels(&g, core::slice::from_ref(&seeds));
-        let vis = Visibility::Grid(crate::visibility::GridLos::new(&g));
+        let vis = Visibility::new(&g);
         let mut sc = Scratch::new(g.len());
         let (cells, _) = expand_edge(
             &g,

@@ -1,12 +1,11 @@
 //! Brute-force checker of the compiled MTRs, independent of the fast path in
 //! `mtrc::expand` / `mtrc::visibility`:
 //!
-//! * its own line of sight: for grids, points every 1/64 cell along the
-//!   segment must fall in free cells, and consecutive points in diagonally
-//!   adjacent cells must not pass a pinch (both side cells blocked); for
-//!   polygons, a naive strict segment–segment crossing test against every
-//!   polygon edge plus 7 points along the segment tested for lying strictly
-//!   inside an obstacle (even–odd per polygon);
+//! * its own line of sight, the grid rule on every kind of map (polygon
+//!   maps are judged on their rasterized grid, as the runtime judges them):
+//!   points every 1/64 cell along the segment must fall in free cells, and
+//!   consecutive points in diagonally adjacent cells must not pass a pinch
+//!   (both side cells blocked);
 //! * its own sampling of π: at least 2000 samples, 8 per cell of length;
 //! * for sampled cells of every MTR (evenly spread, about 8 per MTR
 //!   or `MTR_CHECK_PER_MTR`), the visible
@@ -24,7 +23,7 @@
 //! run `cargo test --release -p mtr-tests --test compiler_bruteforce -- --nocapture`;
 //! without it that test prints that it was skipped.
 use mtrc::compile::compile;
-use mtrc::map::{Grid, Map, Point};
+use mtrc::map::{Grid, Point};
 use mtrc::model::{CompileParams, Compiled};
 use mtrc::read::{ReadOptions, read_map};
 use std::collections::BTreeSet;
@@ -85,114 +84,6 @@ fn grid_los_naive(g: &Grid, a: Point, b: Point) -> bool {
     true
 }
 
-struct PolyNaive {
-    segs: Vec<[Point; 2]>,
-    /// Bounding box of each segment: [xmin, ymin, xmax, ymax].
-    seg_box: Vec<[f64; 4]>,
-    polys: Vec<(bool, Vec<Vec<Point>>)>,
-    /// Bounding box of each polygon's outer ring.
-    poly_box: Vec<[f64; 4]>,
-}
-
-fn bbox(pts: &[Point]) -> [f64; 4] {
-    let mut b = [
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    ];
-    for p in pts {
-        b = [
-            b[0].min(p[0]),
-            b[1].min(p[1]),
-            b[2].max(p[0]),
-            b[3].max(p[1]),
-        ];
-    }
-    b
-}
-
-fn orient(a: Point, b: Point, c: Point) -> f64 {
-    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-}
-
-impl PolyNaive {
-    fn new(m: &Map) -> Option<PolyNaive> {
-        let pm = m.polygons.as_ref()?;
-        let mut polys = Vec::new();
-        if let Some(b) = &pm.boundary {
-            polys.push((
-                true,
-                core::iter::once(b.outer.clone())
-                    .chain(b.holes.iter().cloned())
-                    .collect(),
-            ));
-        }
-        for o in &pm.obstacles {
-            polys.push((
-                false,
-                core::iter::once(o.outer.clone())
-                    .chain(o.holes.iter().cloned())
-                    .collect(),
-            ));
-        }
-        let segs = pm.segments();
-        let seg_box = segs.iter().map(|s| bbox(s)).collect();
-        let poly_box = polys
-            .iter()
-            .map(|(_, r): &(bool, Vec<Vec<Point>>)| bbox(&r[0]))
-            .collect();
-        Some(PolyNaive {
-            segs,
-            seg_box,
-            polys,
-            poly_box,
-        })
-    }
-    fn in_ring(ring: &[Point], p: Point) -> bool {
-        let mut inside = false;
-        for i in 0..ring.len() {
-            let (u, v) = (ring[i], ring[(i + 1) % ring.len()]);
-            if (u[1] > p[1]) != (v[1] > p[1])
-                && p[0] < u[0] + (p[1] - u[1]) / (v[1] - u[1]) * (v[0] - u[0])
-            {
-                inside = !inside;
-            }
-        }
-        inside
-    }
-    fn blocked_point(&self, p: Point) -> bool {
-        self.polys
-            .iter()
-            .zip(&self.poly_box)
-            .any(|((bd, rings), b)| {
-                if !*bd && (p[0] < b[0] || p[0] > b[2] || p[1] < b[1] || p[1] > b[3]) {
-                    return false;
-                }
-                let inside =
-                    Self::in_ring(&rings[0], p) && !rings[1..].iter().any(|r| Self::in_ring(r, p));
-                *bd != inside
-            })
-    }
-    fn los(&self, a: Point, b: Point) -> bool {
-        let q = bbox(&[a, b]);
-        for (s, sb) in self.segs.iter().zip(&self.seg_box) {
-            if sb[0] > q[2] || sb[2] < q[0] || sb[1] > q[3] || sb[3] < q[1] {
-                continue;
-            }
-            let (d1, d2) = (orient(a, b, s[0]), orient(a, b, s[1]));
-            let (d3, d4) = (orient(s[0], s[1], a), orient(s[0], s[1], b));
-            if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
-                return false;
-            }
-        }
-        (1..8).all(|i| {
-            let t = i as f64 / 8.0;
-            !self.blocked_point([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])])
-        })
-    }
-}
-
 fn path_at(path: &[Point], cum: &[f64], u: f64) -> Point {
     let d = u * cum[cum.len() - 1];
     let j = cum.partition_point(|&c| c < d).clamp(1, path.len() - 1);
@@ -245,13 +136,11 @@ fn runs(v: &[bool], tol: usize) -> Vec<(usize, usize)> {
     merged
 }
 
-fn check(map: &Map, c: &Compiled) -> Report {
+fn check(c: &Compiled) -> Report {
     let g = &c.grid;
-    let poly = PolyNaive::new(map);
-    let los = |a: Point, b: Point| match &poly {
-        Some(p) => p.los(a, b),
-        None => grid_los_naive(g, a, b),
-    };
+    // One rule on every kind of map: the grid (polygon maps are judged on
+    // their rasterized grid, as the runtime judges them).
+    let los = |a: Point, b: Point| grid_los_naive(g, a, b);
     let mut rep = Report::default();
     // At most `MTR_CHECK_MAX_CELLS` (default 600) cells are checked per map:
     // on large maps the MTRs are then taken with a stride.
@@ -387,7 +276,7 @@ fn check_file(path: &Path, full_determinism: bool) -> Result<String, String> {
             100.0 * MIN_COVERAGE
         ));
     }
-    let rep = check(&map, &c);
+    let rep = check(&c);
     no_subsets(&c).map_err(|e| format!("{}: {e}", path.display()))?;
     if full_determinism {
         let again = compile(&map, &p2).map_err(|e| e.to_string())?;
@@ -486,14 +375,14 @@ fn checker_catches_a_wrong_interval() {
     let f = root.join("maps/external/arena.map");
     let map = read_map(&f, &ReadOptions::default()).expect("arena.map");
     let mut c = compile(&map, &CompileParams::default()).expect("compile");
-    assert!(check(&map, &c).failures.is_empty());
+    assert!(check(&c).failures.is_empty());
     for m in &mut c.mtrs {
         for x in &mut m.cells {
             x.t = (x.s + 0.5 * (x.t - x.s)).min(x.t);
             x.s = 0.0;
         }
     }
-    assert!(!check(&map, &c).failures.is_empty());
+    assert!(!check(&c).failures.is_empty());
 }
 
 #[test]

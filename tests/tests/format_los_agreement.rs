@@ -1,13 +1,15 @@
-//! The runtime's line of sight (`mtr_runtime`, fixed-point walk) and the
-//! compiler's (`mtrc::visibility::grid_los`, f64 DDA) implement the team's
-//! grid rule independently. On the queries the compiler makes (cell centre
-//! to cell centre, and cell centre to points along the segment between two
-//! centres) they must agree. (Where the rule is silent they differ in
-//! measure-zero cases only: an endpoint exactly on a pinch vertex, and a
-//! segment lying exactly on a grid line; see docs/design/format.md.)
+//! The one visibility rule (`mtr_runtime::los`, a fixed-point walk), which
+//! the compiler asks through `mtrc::visibility` and the runtime applies,
+//! against an independent brute force of the same rule (the simulator's
+//! `GridEnv`, clipping the segment against every blocked cell near it), on
+//! the queries the compiler makes (cell centre to cell centre, and cell
+//! centre to points along the segment between two centres), on the grids of
+//! polygon and grid maps. The compiler's adapter must give the runtime's
+//! answer on the same points.
 use mtr_runtime::MtrMap;
+use mtr_sim::env::{Env, GridEnv};
 use mtrc::read::{ReadOptions, read_map};
-use mtrc::visibility::grid_los;
+use mtrc::visibility::Visibility;
 use std::path::PathBuf;
 
 struct Lcg(u64);
@@ -22,7 +24,7 @@ impl Lcg {
 }
 
 #[test]
-fn runtime_and_compiler_agree_on_cell_centres() {
+fn one_rule_matches_brute_force_on_compiler_queries() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .unwrap()
@@ -36,10 +38,10 @@ fn runtime_and_compiler_agree_on_cell_centres() {
     ]
     .iter()
     .map(|p| root.join(p))
-    .filter(|p| p.is_file())
     .collect();
-    maps.sort();
-    assert!(!maps.is_empty());
+    for p in &maps {
+        assert!(p.is_file(), "{}: bundled map missing", p.display());
+    }
     let mut rng = Lcg(7);
     let mut checked = 0u32;
     let mut visible = 0u32;
@@ -61,6 +63,14 @@ fn runtime_and_compiler_agree_on_cell_centres() {
         })
         .unwrap();
         let m = MtrMap::from_bytes(&bytes).unwrap();
+        let oracle = GridEnv {
+            width: g.width,
+            height: g.height,
+            cell_size: g.cell_size as f32,
+            origin: [g.origin[0] as f32, g.origin[1] as f32],
+            blocked: g.blocked.clone(),
+        };
+        let adapter = Visibility::new(g);
         let free: Vec<u32> = (0..g.blocked.len() as u32)
             .filter(|&i| !g.blocked[i as usize])
             .collect();
@@ -75,20 +85,11 @@ fn runtime_and_compiler_agree_on_cell_centres() {
                 pa[0] + (pb[0] - pa[0]) * 0.25,
                 pa[1] + (pb[1] - pa[1]) * 0.25,
             ];
-            // Skip the measure-zero cases where the two readings differ.
-            let on_line = |q: [f64; 2]| {
-                ((q[0] - g.origin[0]) / g.cell_size).fract() == 0.0
-                    || ((q[1] - g.origin[1]) / g.cell_size).fract() == 0.0
-            };
-            let pairs: &[([f64; 2], [f64; 2])] = if on_line(pq) {
-                &[(pa, pb)]
-            } else {
-                &[(pa, pb), (pb, pq)]
-            };
-            for &(x, y) in pairs {
-                let want = grid_los(g, x, y);
-                let got = m.line_of_sight([x[0] as f32, x[1] as f32], [y[0] as f32, y[1] as f32]);
-                assert_eq!(got, want, "{}: {x:?} -> {y:?}", p.display());
+            for (x, y) in [(pa, pb), (pb, pq)] {
+                let (xf, yf) = ([x[0] as f32, x[1] as f32], [y[0] as f32, y[1] as f32]);
+                let got = m.line_of_sight(xf, yf);
+                assert_eq!(got, oracle.line_of_sight(xf, yf), "{}: {x:?} -> {y:?}", p.display());
+                assert_eq!(adapter.los(x, y), got, "{}: {x:?} -> {y:?}", p.display());
                 checked += 1;
                 visible += u32::from(got);
             }
