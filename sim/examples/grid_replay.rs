@@ -46,7 +46,9 @@ fn main() {
         1,
     );
     let mut frames: Vec<Frame> = Vec::new();
+    let mut timeline: Vec<u32> = Vec::new();
     let mut rec = |f: &Frame| {
+        timeline.push(f.visible.iter().filter(|v| **v).count() as u32);
         if std::env::var("DBG").is_ok() && f.step <= 40 {
             eprintln!(
                 "{} {:?} seen {}",
@@ -78,12 +80,12 @@ fn main() {
     );
     std::fs::write(
         format!("{out}.png"),
-        mtr_sim::replay::png_strip(&env, &cam.view, &frames, 4, 320).unwrap(),
+        mtr_sim::replay::png_strip(&env, &cam.view, &frames, &timeline, 4, 320).unwrap(),
     )
     .unwrap();
     std::fs::write(
         format!("{out}.svg"),
-        mtr_sim::replay::svg(&env, &cam.view, &frames, "grid", 0.5),
+        mtr_sim::replay::svg(&env, &cam.view, &frames, &timeline, "grid", 0.5),
     )
     .unwrap();
 }

@@ -8,6 +8,7 @@
 //! so (a) the rows — except the timing columns — are the same whatever the
 //! thread count, and (b) every camera faces exactly the same flocks.
 use crate::camera::io::Io;
+use crate::camera::oracle::Oracle;
 use crate::camera::reactive::Reactive;
 use crate::camera::var::{Roadmap, RoadmapParams, Var};
 use crate::camera::{Camera, CameraParams};
@@ -15,6 +16,7 @@ use crate::env::{Env, Pose, View};
 use crate::flock::FlockParams;
 use crate::rng::Rng;
 use crate::run::{RunConfig, RunError, RunResult, run};
+use crate::loss::{LossSummary, RunLoss};
 use crate::stats::{TimeHist, mean_std};
 use core::sync::atomic::{AtomicU64, Ordering};
 use rayon::prelude::*;
@@ -34,6 +36,9 @@ pub enum CameraKind {
     MtrNoGhost,
     /// The MTR planner with no speed limit.
     Upper,
+    /// Knows every target's position, moves instantly, takes the best pose
+    /// of its candidates each step (`camera::oracle`): a ceiling.
+    Oracle,
 }
 
 impl CameraKind {
@@ -56,6 +61,7 @@ impl CameraKind {
             CameraKind::Mtr => "mtr".into(),
             CameraKind::MtrNoGhost => "mtr-noghost".into(),
             CameraKind::Upper => "upper".into(),
+            CameraKind::Oracle => "oracle".into(),
         }
     }
     /// Parses a table name.
@@ -66,6 +72,7 @@ impl CameraKind {
             "mtr" => CameraKind::Mtr,
             "mtr-noghost" => CameraKind::MtrNoGhost,
             "upper" => CameraKind::Upper,
+            "oracle" => CameraKind::Oracle,
             _ => CameraKind::Io(s.strip_prefix("io-")?.parse().ok().filter(|k| *k > 0)?),
         })
     }
@@ -272,6 +279,46 @@ pub fn preset(name: &str, envs: usize, quick: bool) -> Option<(Vec<Scenario>, Sw
     Some((out, sweep))
 }
 
+/// The data points of `scenarios` with the cameras `cams` instead of the
+/// preset's (each data point — environment, target count, speed ratio — in
+/// its first-seen order, the cameras in table order: the paper's, then the
+/// oracle). Empty `cams` keeps `scenarios` as they are. This is how
+/// `--cameras` both narrows a preset and adds a camera it does not hold
+/// (the oracle).
+pub fn select_cameras(scenarios: Vec<Scenario>, cams: &[CameraKind]) -> Vec<Scenario> {
+    if cams.is_empty() {
+        return scenarios;
+    }
+    let rank = |c: &CameraKind| {
+        CameraKind::ALL
+            .iter()
+            .position(|a| a == c)
+            .unwrap_or(CameraKind::ALL.len())
+    };
+    let mut cams: Vec<CameraKind> = cams.to_vec();
+    cams.sort_by_key(|c| rank(c));
+    cams.dedup();
+    let mut points: Vec<(usize, u32, f32)> = Vec::new();
+    for s in &scenarios {
+        let p = (s.env, s.targets, s.speed_ratio);
+        if !points.contains(&p) {
+            points.push(p);
+        }
+    }
+    let mut out = Vec::new();
+    for (env, targets, speed_ratio) in points {
+        for &camera in &cams {
+            out.push(Scenario {
+                env,
+                camera,
+                targets,
+                speed_ratio,
+            });
+        }
+    }
+    out
+}
+
 /// One table row.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
@@ -300,6 +347,19 @@ pub struct Row {
     pub violations: u64,
     /// Mean flock goals reached per run.
     pub goals_per_run: f64,
+    /// Share of steps with no target in view, all runs pooled (`crate::loss`).
+    pub blind_step_fraction: f64,
+    /// Mean over runs of the longest streak with nothing in view. [Unit: steps]
+    pub longest_blind_steps: f64,
+    /// Median steps from losing every target to seeing one again; NaN when
+    /// it never happened. [Unit: steps]
+    pub reacquire_steps_median: f64,
+    /// Runs whose last 1,000 steps (or last tenth, if shorter) saw nothing;
+    /// `None` when unknown (a CSV written before the column existed).
+    pub runs_lost: Option<u32>,
+    /// 95th percentile of the camera's change of velocity per step.
+    /// [Unit: world units / step²]
+    pub camera_accel_p95: f64,
 }
 
 /// Errors of an experiment.
@@ -339,6 +399,7 @@ pub fn make_camera<'a>(
         CameraKind::Reactive => Box::new(Reactive::new(env, *params)),
         CameraKind::Io(k) => Box::new(Io::new(env, *params, k, sim.io_candidates, seed)),
         CameraKind::Var => Box::new(Var::new(env, *params, roadmap?)),
+        CameraKind::Oracle => Box::new(Oracle::new(env, *params)),
         _ => loaded.mtr_camera(kind, params, start)?,
     })
 }
@@ -409,8 +470,8 @@ pub fn roadmap_for(
 
 /// What the aggregation keeps of one run: visibility, distance per step,
 /// planning-time histograms (all steps; steps with a target seen),
-/// violations, goals reached.
-type RunSummary = (f64, f64, TimeHist, TimeHist, u32, u32);
+/// violations, goals reached, loss figures.
+type RunSummary = (f64, f64, TimeHist, TimeHist, u32, u32, RunLoss);
 
 /// Runs every scenario `spec.runs` times in parallel and aggregates rows.
 /// `progress(done, total)` is called after each run.
@@ -464,6 +525,7 @@ pub fn run_experiment(
                 hs,
                 res.violations,
                 res.goals_reached,
+                res.loss,
             ))
         })
         .collect();
@@ -476,8 +538,10 @@ pub fn run_experiment(
         let mut hist_seen = TimeHist::default();
         let mut viol = 0u64;
         let mut goals = 0u64;
+        let mut losses = Vec::with_capacity(spec.runs as usize);
         for _ in 0..spec.runs {
-            let (v, d, h, hs, x, g) = it.next().expect("one result per job")?;
+            let (v, d, h, hs, x, g, l) = it.next().expect("one result per job")?;
+            losses.push(l);
             hist_seen.merge(&hs);
             vis.push(v);
             dist.push(d);
@@ -486,6 +550,7 @@ pub fn run_experiment(
             goals += g as u64;
         }
         let (m, sd) = mean_std(&vis);
+        let loss = LossSummary::of(&losses);
         rows.push(Row {
             env: scenes[sc.env].name().into(),
             camera: sc.camera.name(),
@@ -502,6 +567,11 @@ pub fn run_experiment(
             distance_per_step: mean_std(&dist).0,
             violations: viol,
             goals_per_run: goals as f64 / spec.runs.max(1) as f64,
+            blind_step_fraction: loss.blind_step_fraction,
+            longest_blind_steps: loss.longest_blind_steps,
+            reacquire_steps_median: loss.reacquire_steps_median.unwrap_or(f64::NAN),
+            runs_lost: Some(loss.runs_lost),
+            camera_accel_p95: loss.camera_accel_p95,
         });
     }
     Ok(rows)

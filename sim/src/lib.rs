@@ -5,13 +5,15 @@
 //! [`env::Env`]; [`flock::Flock`] moves the targets; each step a
 //! [`camera::Camera`] is told only what it sees (judged by
 //! `mtr_runtime::sees`) and returns its next pose; [`run`] records the
-//! metrics; [`experiment`] runs many seeds in parallel (rayon) and writes
+//! metrics ([`loss`]: when and for how long the camera was blind, and how
+//! jerky it moved); [`experiment`] runs many seeds in parallel (rayon) and writes
 //! tables and plots; [`replay`] draws one run.
 pub mod camera;
 pub mod env;
 pub mod experiment;
 pub mod flock;
 pub mod geom;
+pub mod loss;
 pub mod mtr;
 pub mod nav;
 pub mod replay;
@@ -19,3 +21,4 @@ pub mod report;
 pub mod rng;
 pub mod run;
 pub mod stats;
+pub mod view_region;

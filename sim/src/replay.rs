@@ -1,17 +1,57 @@
 //! Pictures of one run: an animated SVG (SMIL, loops in any browser) and a
 //! PNG strip of frames (for quick looks and for documents).
 //!
-//! In: the [`Env`], the camera's [`View`] and the recorded [`Frame`]s. Out:
-//! SVG text or PNG bytes. Each frame shows the obstacles (dark), the targets
-//! (filled blue when the camera sees them, hollow grey when not), the ghost
-//! targets (orange rings), the camera (red) with its view cone, the path it
-//! follows (a supporting path for MTR cameras, a roadmap path for VAR), and
-//! the flock's goal (a faint green cross the camera does not know).
-//! World `y` grows downward in the picture (row 0 at the top), as in `mtrc render`.
-use crate::env::{Env, View};
+//! In: the [`Env`], the camera's [`View`], the recorded [`Frame`]s and the
+//! run's timeline (targets in view after every step). Out: SVG text or PNG
+//! bytes. Each frame shows the obstacles (dark), the targets (filled blue
+//! when the camera sees them, hollow grey when not), the ghost targets
+//! (orange rings), the camera (red) with the region it actually sees (its
+//! view cone clipped by the obstacles under the same line of sight that
+//! judges it, `crate::view_region`; the SVG also outlines the unclipped cone
+//! faintly), the path it follows (a supporting path for MTR cameras, a
+//! roadmap path for VAR), and the flock's goal (a faint green cross the
+//! camera does not know). Below the map, a timeline of the whole run marks
+//! in red every step in which the camera saw no target, with a marker at
+//! the frame shown; a legend names every mark. World `y` grows downward in
+//! the picture (row 0 at the top), as in `mtrc render`.
+use crate::env::{Env, Pose, View};
 use crate::geom::V2;
 use crate::run::Frame;
+use crate::view_region::visible_region;
 use core::fmt::Write as _;
+
+/// Height of the blind-steps timeline. [Unit: px]
+const TIMELINE_PX: f32 = 16.0;
+/// Height of the legend row. [Unit: px]
+const LEGEND_PX: f32 = 42.0;
+
+/// Runs of consecutive blind steps (no target in view) as `(first, end)`
+/// step indices (0-based, end exclusive).
+pub fn blind_runs(timeline: &[u32]) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < timeline.len() {
+        if timeline[i] == 0 {
+            let s = i;
+            while i < timeline.len() && timeline[i] == 0 {
+                i += 1;
+            }
+            out.push((s, i));
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+fn region_path(poly: &[V2]) -> String {
+    let mut d = String::new();
+    for (i, p) in poly.iter().enumerate() {
+        let _ = write!(d, "{}{:.2},{:.2}", if i == 0 { "M" } else { "L" }, p[0], p[1]);
+    }
+    d.push('Z');
+    d
+}
 
 fn obstacle_runs(env: &dyn Env) -> Vec<(u32, u32, u32)> {
     let mut out = Vec::new();
@@ -53,10 +93,13 @@ fn cone_path(p: V2, heading: f32, v: &View) -> String {
 }
 
 /// An animated SVG of the frames, `seconds_per_frame` each, looping.
+/// `timeline[t]` is the number of targets in view after step `t + 1` of the
+/// whole run (the frames' steps index into it).
 pub fn svg(
     env: &dyn Env,
     view: &View,
     frames: &[Frame],
+    timeline: &[u32],
     title: &str,
     seconds_per_frame: f32,
 ) -> String {
@@ -64,7 +107,9 @@ pub fn svg(
     let o = env.origin();
     let (w, h) = (env.width() as f32 * cs, env.height() as f32 * cs);
     let scale = (900.0 / w.max(h)).clamp(1.0, 40.0);
-    let (pw, ph) = (w * scale, h * scale + 28.0);
+    let map_h = h * scale + 28.0;
+    let (pw, ph) = (w.max(1.0) * scale, map_h + 26.0 + TIMELINE_PX + LEGEND_PX + 8.0);
+    let pw = pw.max(640.0);
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -107,10 +152,22 @@ pub fn svg(
                 r#"<g visibility="hidden"><animate attributeName="visibility" values="hidden;visible;hidden" keyTimes="0;{a:.5};{b:.5}" dur="{total:.2}s" repeatCount="indefinite" calcMode="discrete"/>"#
             );
         }
+        let pose = Pose {
+            pos: f.pose.pos,
+            heading: f.pose.heading,
+        };
         let _ = write!(
             s,
-            r##"<path d="{}" fill="#e74c3c" fill-opacity="0.13" stroke="#e74c3c" stroke-width="{:.3}"/>"##,
+            r##"<path d="{}" fill="none" stroke="#e74c3c" stroke-opacity="0.35" stroke-dasharray="{:.2} {:.2}" stroke-width="{:.3}"/>"##,
             cone_path(f.pose.pos, f.pose.heading, view),
+            0.5 * cs,
+            0.5 * cs,
+            0.06 * cs
+        );
+        let _ = write!(
+            s,
+            r##"<path d="{}" fill="#e74c3c" fill-opacity="0.22" stroke="#e74c3c" stroke-width="{:.3}"/>"##,
+            region_path(&visible_region(env, &pose, view)),
             0.08 * cs
         );
         s.push_str("</g>\n");
@@ -216,8 +273,121 @@ pub fn svg(
         );
         s.push_str("</g>\n");
     }
-    s.push_str("</g>\n</svg>\n");
+    s.push_str("</g>\n");
+    svg_timeline(&mut s, frames, timeline, map_h + 6.0, pw, seconds_per_frame);
+    svg_legend(&mut s, map_h + 34.0 + TIMELINE_PX, pw);
+    s.push_str("</svg>\n");
     s
+}
+
+/// The blind-steps timeline at `y` (px), `pw` wide, with a marker that
+/// follows the frames.
+fn svg_timeline(
+    s: &mut String,
+    frames: &[Frame],
+    timeline: &[u32],
+    y: f32,
+    pw: f32,
+    seconds_per_frame: f32,
+) {
+    let n = timeline.len().max(1) as f32;
+    let (x0, x1) = (6.0, pw - 6.0);
+    let wpx = x1 - x0;
+    let blind: usize = timeline.iter().filter(|&&k| k == 0).count();
+    let _ = writeln!(
+        s,
+        r#"<text x="{x0}" y="{:.1}" font-size="12">timeline of all {} steps: red = no target in view ({:.1}% of steps)</text>"#,
+        y + 10.0,
+        timeline.len(),
+        100.0 * blind as f32 / n
+    );
+    let ty = y + 14.0;
+    let _ = writeln!(
+        s,
+        r##"<rect x="{x0}" y="{ty:.1}" width="{wpx:.1}" height="{TIMELINE_PX}" fill="#d5e8d4" stroke="#888" stroke-width="0.5"/>"##
+    );
+    for (a, b) in blind_runs(timeline) {
+        let xa = x0 + wpx * a as f32 / n;
+        let wb = (wpx * (b - a) as f32 / n).max(0.6);
+        let _ = write!(
+            s,
+            r##"<rect x="{xa:.2}" y="{ty:.1}" width="{wb:.2}" height="{TIMELINE_PX}" fill="#c0392b"/>"##
+        );
+    }
+    s.push('\n');
+    if !frames.is_empty() {
+        let xs: Vec<String> = frames
+            .iter()
+            .map(|f| format!("{:.2}", x0 + wpx * (f.step.saturating_sub(1)) as f32 / n))
+            .collect();
+        let total = frames.len() as f32 * seconds_per_frame;
+        let _ = writeln!(
+            s,
+            r##"<line x1="{x}" x2="{x}" y1="{:.1}" y2="{:.1}" stroke="black" stroke-width="2"><animate attributeName="x1" values="{v}" dur="{total:.2}s" repeatCount="indefinite" calcMode="discrete"/><animate attributeName="x2" values="{v}" dur="{total:.2}s" repeatCount="indefinite" calcMode="discrete"/></line>"##,
+            ty - 3.0,
+            ty + TIMELINE_PX + 3.0,
+            x = xs[0],
+            v = xs.join(";")
+        );
+    }
+}
+
+/// The legend at `y` (px), wrapped to `pw` px (at most two rows).
+fn svg_legend(s: &mut String, y: f32, pw: f32) {
+    let mut cy = y + 10.0;
+    let mut x = 8.0f32;
+    let mut item = |s: &mut String, mark: String, label: &str| {
+        let wi = 30.0 + 7.4 * label.chars().count() as f32;
+        if x + wi > pw - 4.0 && x > 8.0 {
+            x = 8.0;
+            cy += 18.0;
+        }
+        s.push_str(&mark.replace("{X}", &format!("{x:.1}")).replace("{Y}", &format!("{cy:.1}")));
+        let _ = write!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" font-size="12">{label}</text>"#,
+            x + 14.0,
+            cy + 4.0
+        );
+        x += wi;
+    };
+    item(s, r##"<circle cx="{X}" cy="{Y}" r="5" fill="#c0392b"/>"##.into(), "camera");
+    item(
+        s,
+        r##"<rect x="{X}" y="{Y}" width="10" height="8" transform="translate(-5,-4)" fill="#e74c3c" fill-opacity="0.3" stroke="#e74c3c"/>"##.into(),
+        "what it sees (cone clipped by walls)",
+    );
+    item(
+        s,
+        r##"<rect x="{X}" y="{Y}" width="10" height="8" transform="translate(-5,-4)" fill="none" stroke="#e74c3c" stroke-opacity="0.5" stroke-dasharray="2 2"/>"##.into(),
+        "view cone",
+    );
+    item(s, r##"<circle cx="{X}" cy="{Y}" r="4" fill="#1f77b4"/>"##.into(), "target seen");
+    item(
+        s,
+        r##"<circle cx="{X}" cy="{Y}" r="4" fill="none" stroke="#999" stroke-width="1.2"/>"##.into(),
+        "not seen",
+    );
+    item(
+        s,
+        r##"<circle cx="{X}" cy="{Y}" r="4" fill="none" stroke="#e67e22" stroke-width="1.5"/>"##.into(),
+        "ghost",
+    );
+    item(
+        s,
+        r##"<rect x="{X}" y="{Y}" width="12" height="3" transform="translate(-6,-1.5)" fill="#1f5fbf"/>"##.into(),
+        "path followed",
+    );
+    item(
+        s,
+        r##"<path d="M{X},{Y}m-4,-4l8,8m0,-8l-8,8" stroke="#27ae60" stroke-width="1.5"/>"##.into(),
+        "flock goal",
+    );
+    item(
+        s,
+        r##"<rect x="{X}" y="{Y}" width="10" height="8" transform="translate(-5,-4)" fill="#c0392b"/>"##.into(),
+        "blind steps",
+    );
 }
 
 /// A simple RGB canvas.
@@ -250,6 +420,31 @@ impl Canvas {
             }
         }
     }
+    fn rect(&mut self, x: i64, y: i64, w: i64, h: i64, c: [u8; 3]) {
+        for yy in y..y + h {
+            for xx in x..x + w {
+                self.blend(xx, yy, c, 1.0);
+            }
+        }
+    }
+    /// 8×8 glyphs (font8x8), top-left at `(x, y)`.
+    fn text(&mut self, x: i64, y: i64, text: &str, c: [u8; 3]) {
+        for (i, ch) in text.chars().enumerate() {
+            let code = ch as usize;
+            let glyph = if code < 128 {
+                font8x8::legacy::BASIC_LEGACY[code]
+            } else {
+                font8x8::legacy::BASIC_LEGACY[b'?' as usize]
+            };
+            for (row, bits) in glyph.iter().enumerate() {
+                for col in 0..8 {
+                    if bits >> col & 1 == 1 {
+                        self.blend(x + i as i64 * 8 + col, y + row as i64, c, 1.0);
+                    }
+                }
+            }
+        }
+    }
     fn line(&mut self, a: (f32, f32), b: (f32, f32), width: f32, c: [u8; 3]) {
         let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
         let n = (len * 2.0).ceil().max(1.0) as u32;
@@ -266,11 +461,14 @@ impl Canvas {
     }
 }
 
-/// A PNG strip of `frames` (each `tile` pixels on its longer side), `cols` per row.
+/// A PNG strip of `frames` (each `tile` pixels on its longer side), `cols`
+/// per row, with the run's blind-steps timeline (`timeline` as for [`svg`])
+/// and a legend below.
 pub fn png_strip(
     env: &dyn Env,
     view: &View,
     frames: &[Frame],
+    timeline: &[u32],
     cols: u32,
     tile: u32,
 ) -> Result<Vec<u8>, png::EncodingError> {
@@ -282,7 +480,11 @@ pub fn png_strip(
     let cols = cols.max(1).min(frames.len().max(1) as u32);
     let rows = (frames.len() as u32).div_ceil(cols).max(1);
     let gap = 6u32;
-    let (w, h) = (cols * (tw + gap) + gap, rows * (th + gap) + gap);
+    let label = 12u32;
+    let below = 16 + 14 + 2 * 14 + 8; // timeline caption, bar, two legend rows
+    let w = (cols * (tw + gap) + gap).max(560);
+    let grid_h = rows * (th + label + gap) + gap;
+    let h = grid_h + below;
     let mut cv = Canvas {
         w,
         h,
@@ -291,8 +493,19 @@ pub fn png_strip(
     for (i, f) in frames.iter().enumerate() {
         let (ox, oy) = (
             gap + (i as u32 % cols) * (tw + gap),
-            gap + (i as u32 / cols) * (th + gap),
+            gap + label + (i as u32 / cols) * (th + label + gap),
         );
+        let seen_now = f.visible.iter().filter(|v| **v).count();
+        cv.text(
+            ox as i64,
+            oy as i64 - 10,
+            &format!("step {}: sees {}/{}", f.step, seen_now, f.targets.len()),
+            [0, 0, 0],
+        );
+        let pose = crate::env::Pose {
+            pos: f.pose.pos,
+            heading: f.pose.heading,
+        };
         let to = |p: V2| {
             (
                 ox as f32 + (p[0] - o[0]) * scale,
@@ -311,17 +524,10 @@ pub fn png_strip(
                 } else {
                     [51, 51, 51]
                 };
-                if free
-                    && crate::env::in_cone(
-                        &crate::env::Pose {
-                            pos: f.pose.pos,
-                            heading: f.pose.heading,
-                        },
-                        view,
-                        wp,
-                    )
-                {
-                    c = [251, 222, 219];
+                // What the camera sees: the cone clipped by the walls,
+                // under the line of sight that judges it.
+                if free && env.sees(&pose, view, wp) {
+                    c = [248, 200, 194];
                 }
                 cv.px[((oy + y) * w + ox + x) as usize] = c;
             }
@@ -362,6 +568,69 @@ pub fn png_strip(
         }
         let c = to(f.pose.pos);
         cv.disc(c.0, c.1, (0.6 * cs * scale).max(3.0), [192, 57, 43], false);
+    }
+    // Timeline of the whole run: red where no target was in view, ticks at
+    // the frames shown.
+    let (x0, x1) = (gap as i64, w as i64 - gap as i64);
+    let n = timeline.len().max(1) as f64;
+    let blind = timeline.iter().filter(|&&k| k == 0).count();
+    let ty = grid_h as i64;
+    cv.text(
+        x0,
+        ty,
+        &format!(
+            "all {} steps; red: no target in view ({:.1}%)",
+            timeline.len(),
+            100.0 * blind as f64 / n
+        ),
+        [0, 0, 0],
+    );
+    let by = ty + 12;
+    cv.rect(x0, by, x1 - x0, 12, [213, 232, 212]);
+    for (a, b) in blind_runs(timeline) {
+        let xa = x0 + ((x1 - x0) as f64 * a as f64 / n).floor() as i64;
+        let xb = x0 + ((x1 - x0) as f64 * b as f64 / n).ceil() as i64;
+        cv.rect(xa, by, (xb - xa).max(1), 12, [192, 57, 43]);
+    }
+    for f in frames {
+        let x = x0 + ((x1 - x0) as f64 * f.step.saturating_sub(1) as f64 / n) as i64;
+        cv.rect(x, by - 2, 2, 16, [0, 0, 0]);
+    }
+    // Legend.
+    let mut lx = x0;
+    let mut ly = by + 20;
+    let items: [(&str, u8); 8] = [
+        ("camera", 0),
+        ("what it sees", 1),
+        ("target seen", 2),
+        ("not seen", 3),
+        ("ghost", 4),
+        ("path", 5),
+        ("goal", 6),
+        ("blind", 7),
+    ];
+    for (name, kind) in items {
+        let wi = 20 + 8 * name.len() as i64 + 10;
+        if lx + wi > w as i64 - 4 {
+            lx = x0;
+            ly += 14;
+        }
+        let (cx, cy) = (lx as f32 + 6.0, ly as f32 + 4.0);
+        match kind {
+            0 => cv.disc(cx, cy, 4.0, [192, 57, 43], false),
+            1 => cv.rect(lx, ly, 12, 9, [248, 200, 194]),
+            2 => cv.disc(cx, cy, 3.5, [31, 119, 180], false),
+            3 => cv.disc(cx, cy, 3.5, [140, 140, 140], true),
+            4 => cv.disc(cx, cy, 4.0, [230, 126, 34], true),
+            5 => cv.line((cx - 6.0, cy), (cx + 6.0, cy), 2.0, [31, 95, 191]),
+            6 => {
+                cv.line((cx - 3.0, cy - 3.0), (cx + 3.0, cy + 3.0), 1.5, [39, 174, 96]);
+                cv.line((cx - 3.0, cy + 3.0), (cx + 3.0, cy - 3.0), 1.5, [39, 174, 96]);
+            }
+            _ => cv.rect(lx, ly, 12, 9, [192, 57, 43]),
+        }
+        cv.text(lx + 16, ly, name, [0, 0, 0]);
+        lx += wi;
     }
     let mut out = Vec::new();
     {

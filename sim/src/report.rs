@@ -5,8 +5,39 @@
 use crate::experiment::{Row, Sweep};
 use core::fmt::Write as _;
 
-/// The CSV header (the first nine columns are the documented contract).
-pub const CSV_HEADER: &str = "env,camera,targets,speed_ratio,runs,steps,visibility_mean,visibility_std,plan_us_median,plan_us_p99,distance_per_step,violations,goals_per_run,plan_us_median_seen,seen_step_fraction";
+/// The CSV header (the first nine columns are the documented contract; the
+/// loss columns are defined in `crate::loss`; `visibility_share_of_oracle`
+/// is the row's visibility over the oracle camera's on the same data point,
+/// empty when the oracle is not among the rows).
+pub const CSV_HEADER: &str = "env,camera,targets,speed_ratio,runs,steps,visibility_mean,visibility_std,plan_us_median,plan_us_p99,distance_per_step,violations,goals_per_run,plan_us_median_seen,seen_step_fraction,blind_step_fraction,longest_blind_steps,reacquire_steps_median,runs_lost,camera_accel_p95,visibility_share_of_oracle";
+
+/// A number with `digits` decimals, or an empty field when it is not finite.
+fn opt(x: f64, digits: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.digits$}")
+    } else {
+        String::new()
+    }
+}
+
+/// The oracle camera's row for the data point of `r`, if among `rows`.
+fn oracle_of<'a>(rows: &'a [Row], r: &Row) -> Option<&'a Row> {
+    rows.iter().find(|o| {
+        o.camera == "oracle"
+            && o.env == r.env
+            && o.targets == r.targets
+            && o.speed_ratio == r.speed_ratio
+    })
+}
+
+/// `r`'s visibility as a share of the oracle's on the same data point
+/// (NaN without an oracle row or when the oracle saw nothing).
+pub fn share_of_oracle(rows: &[Row], r: &Row) -> f64 {
+    match oracle_of(rows, r) {
+        Some(o) if o.visibility_mean > 0.0 => r.visibility_mean / o.visibility_mean,
+        _ => f64::NAN,
+    }
+}
 
 fn csv_field(s: &str) -> String {
     if s.contains([',', '"', '\n']) {
@@ -23,7 +54,7 @@ pub fn csv(rows: &[Row]) -> String {
     for r in rows {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{:.6},{:.6},{:.2},{:.2},{:.4},{},{:.2},{:.2},{:.4}",
+            "{},{},{},{},{},{},{:.6},{:.6},{:.2},{:.2},{:.4},{},{:.2},{:.2},{:.4},{},{},{},{},{},{}",
             csv_field(&r.env),
             csv_field(&r.camera),
             r.targets,
@@ -38,7 +69,13 @@ pub fn csv(rows: &[Row]) -> String {
             r.violations,
             r.goals_per_run,
             r.plan_us_median_seen,
-            r.seen_step_fraction
+            r.seen_step_fraction,
+            opt(r.blind_step_fraction, 6),
+            opt(r.longest_blind_steps, 2),
+            opt(r.reacquire_steps_median, 1),
+            r.runs_lost.map_or(String::new(), |x| x.to_string()),
+            opt(r.camera_accel_p95, 6),
+            opt(share_of_oracle(rows, r), 6),
         );
     }
     s
@@ -85,7 +122,9 @@ pub fn markdown(title: &str, rows: &[Row], sweep: Sweep) -> String {
         Sweep::Speed => Some("speed ratio"),
     };
     let table = |s: &mut String, head: &str, cell: &dyn Fn(&Row) -> String| {
-        let _ = writeln!(s, "## {head}\n");
+        if !head.is_empty() {
+            let _ = writeln!(s, "## {head}\n");
+        }
         let _ = write!(s, "| env |");
         if let Some(x) = xname {
             let _ = write!(s, " {x} |");
@@ -144,6 +183,39 @@ pub fn markdown(title: &str, rows: &[Row], sweep: Sweep) -> String {
     table(&mut s, "Camera distance per step (world units)", &|r| {
         format!("{:.3}", r.distance_per_step)
     });
+    if rows.iter().any(|r| r.camera == "oracle") {
+        table(
+            &mut s,
+            "Visibility as a share of the oracle camera's (same flocks)",
+            &|r| {
+                let x = share_of_oracle(rows, r);
+                if !x.is_finite() {
+                    "–".into()
+                } else if mixed_protocol(rows, r) {
+                    format!("{x:.3} (oracle at {} × {})", oracle_of(rows, r).map_or(0, |o| o.runs), oracle_of(rows, r).map_or(0, |o| o.steps))
+                } else {
+                    format!("{x:.3}")
+                }
+            },
+        );
+    }
+    let _ = writeln!(
+        s,
+        "## Loss and smoothness\n\nPer cell: share of blind steps (no target in view) · mean longest blind streak (steps) · \
+         median steps to see a target again after losing all (– never) · runs lost (blind over their last 1,000 steps or last tenth) · \
+         95th percentile of the camera's change of velocity per step (world units/step²).\n"
+    );
+    // The heading and legend are written above; the table follows.
+    table(&mut s, "", &|r| {
+            format!(
+                "{} · {} · {} · {} · {}",
+                fmt_opt(r.blind_step_fraction, 3),
+                fmt_opt(r.longest_blind_steps, 0),
+                fmt_opt(r.reacquire_steps_median, 0),
+                r.runs_lost.map_or("–".to_string(), |x| format!("{x}/{}", r.runs)),
+                fmt_opt(r.camera_accel_p95, 3)
+            )
+        });
     if mixed {
         table(&mut s, "Protocol (runs × steps per data point)", &|r| {
             format!("{} × {}", r.runs, r.steps)
@@ -155,6 +227,20 @@ pub fn markdown(title: &str, rows: &[Row], sweep: Sweep) -> String {
         "Camera moves corrected by the simulator (too fast or into an obstacle), all rows: {viol}."
     );
     s
+}
+
+/// `x` with `digits` decimals, `–` when not finite.
+fn fmt_opt(x: f64, digits: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.digits$}")
+    } else {
+        "–".into()
+    }
+}
+
+/// Does the oracle row of `r`'s data point use another protocol than `r`?
+fn mixed_protocol(rows: &[Row], r: &Row) -> bool {
+    oracle_of(rows, r).is_some_and(|o| (o.runs, o.steps) != (r.runs, r.steps))
 }
 
 fn fmt_us(x: f64) -> String {
@@ -179,6 +265,7 @@ pub fn camera_colour(name: &str) -> &'static str {
         "mtr-noghost" => "#5dade2",
         "mtr" => "#1f5fbf",
         "upper" => "#27ae60",
+        "oracle" => "#222222",
         _ => "#c0392b",
     }
 }
@@ -444,6 +531,7 @@ pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
         let num = |name: &str| -> Result<f64, String> {
             match get(name) {
                 None => Ok(f64::NAN),
+                Some(v) if v.trim().is_empty() => Ok(f64::NAN),
                 Some(v) => v.trim().parse::<f64>().map_err(|_| {
                     format!(
                         "line {}: column `{name}`: expected a number, got `{v}`",
@@ -468,6 +556,14 @@ pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
             goals_per_run: num("goals_per_run")?,
             plan_us_median_seen: num("plan_us_median_seen")?,
             seen_step_fraction: num("seen_step_fraction")?,
+            blind_step_fraction: num("blind_step_fraction")?,
+            longest_blind_steps: num("longest_blind_steps")?,
+            reacquire_steps_median: num("reacquire_steps_median")?,
+            runs_lost: {
+                let v = num("runs_lost")?;
+                v.is_finite().then_some(v as u32)
+            },
+            camera_accel_p95: num("camera_accel_p95")?,
         });
     }
     Ok(rows)
@@ -485,7 +581,8 @@ pub fn sort_rows(rows: &mut [Row]) {
         Some(K::MtrNoGhost) => (3, 0),
         Some(K::Mtr) => (4, 0),
         Some(K::Upper) => (5, 0),
-        None => (6, 0),
+        Some(K::Oracle) => (6, 0),
+        None => (7, 0),
     };
     rows.sort_by(|a, b| {
         let ea = envs.iter().position(|e| *e == a.env);

@@ -14,6 +14,7 @@ use crate::camera::{Camera, CameraParams, Observation, Seen, best_heading, move_
 use crate::env::{Env, Pose};
 use crate::flock::{Flock, FlockError, FlockParams};
 use crate::geom::{self, V2};
+use crate::loss::RunLoss;
 use crate::rng::Rng;
 use std::time::Instant;
 
@@ -45,6 +46,8 @@ pub struct RunResult {
     pub violations: u32,
     /// Goals the flock reached.
     pub goals_reached: u32,
+    /// Loss and smoothness figures (`crate::loss`).
+    pub loss: RunLoss,
 }
 
 /// One frame, for replays.
@@ -131,6 +134,12 @@ where
     let mut seen_counts = Vec::with_capacity(cfg.steps as usize);
     let mut violations = 0u32;
     let mut seen: Vec<Seen> = Vec::with_capacity(n as usize);
+    let mut truth: Vec<V2> = Vec::with_capacity(n as usize);
+    // Targets in view after each step's move, and the camera's positions
+    // (the start, then one per step), for the loss metrics.
+    let mut in_view = Vec::with_capacity(cfg.steps as usize);
+    let mut positions = Vec::with_capacity(cfg.steps as usize + 1);
+    positions.push(pose.pos);
     let view = cfg.camera.view;
     for step in 1..=cfg.steps {
         flock.step(env);
@@ -145,10 +154,13 @@ where
                     vel: t.vel,
                 }),
         );
+        truth.clear();
+        truth.extend(flock.targets.iter().map(|t| t.pos));
         let obs = Observation {
             pose,
             seen: &seen,
             group_size: n,
+            truth: &truth,
         };
         let t0 = Instant::now();
         let mut next = cam.step(&obs);
@@ -186,7 +198,10 @@ where
             .iter()
             .map(|t| env.sees(&pose, &view, t.pos))
             .collect();
-        visible_total += vis.iter().filter(|v| **v).count() as u64;
+        let k = vis.iter().filter(|v| **v).count();
+        visible_total += k as u64;
+        in_view.push(k as u32);
+        positions.push(pose.pos);
         if let Some(f) = frame.as_deref_mut() {
             f(&Frame {
                 step,
@@ -207,5 +222,6 @@ where
         seen_counts,
         violations,
         goals_reached: flock.goals_reached,
+        loss: RunLoss::of(&in_view, &positions),
     })
 }

@@ -65,6 +65,7 @@ fn every_baseline_stays_when_it_sees_nothing() {
             pose,
             seen: &[],
             group_size: 10,
+            truth: &[],
         });
         assert_eq!(next, pose, "{}", c.name());
     }
@@ -86,6 +87,7 @@ fn reactive_approaches_to_the_preferred_distance_and_centres_the_group() {
             pose,
             seen: &seen,
             group_size: 9,
+            truth: &[],
         });
         assert!(geom::dist(next.pos, pose.pos) <= p.speed + 1e-5);
         pose = next;
@@ -117,6 +119,7 @@ fn io_keeps_the_group_in_view_and_turns_toward_it() {
         pose,
         seen: &seen,
         group_size: 9,
+            truth: &[],
     });
     assert!(geom::dist(next.pos, pose.pos) <= p.speed + 1e-5);
     let seen_now = seen
@@ -178,6 +181,7 @@ fn io_moves_out_of_an_occluded_spot() {
             pose,
             seen: &seen,
             group_size: 6,
+            truth: &[],
         });
     }
     let after = seen
@@ -297,6 +301,7 @@ fn var_with_few_targets_visible_heads_round_the_wall() {
             pose,
             seen: &seen,
             group_size: 10,
+            truth: &[],
         });
         assert!(env.free_at(pose.pos));
     }

@@ -147,3 +147,19 @@ fn combined_table_shows_the_same_digits_as_the_direct_one() {
     );
     assert!(mtr_sim::report::markdown("t", &back, sweep).contains("0.218 ± 0.060"));
 }
+
+#[test]
+fn select_cameras_narrows_a_preset_and_adds_the_oracle() {
+    use mtr_sim::experiment::{CameraKind, preset, select_cameras};
+    let (sc, _) = preset("fig8b", 2, true).unwrap();
+    // 2 environments × 3 speed ratios, cameras in table order whatever the
+    // order asked for.
+    let got = select_cameras(sc.clone(), &[CameraKind::Oracle, CameraKind::Mtr]);
+    assert_eq!(got.len(), 2 * 3 * 2);
+    assert_eq!(got[0].camera, CameraKind::Mtr);
+    assert_eq!(got[1].camera, CameraKind::Oracle);
+    assert_eq!((got[2].env, got[2].speed_ratio), (0, 1.0));
+    assert_eq!(got.last().unwrap().env, 1);
+    // Nothing asked: the preset as it is.
+    assert_eq!(select_cameras(sc.clone(), &[]), sc);
+}

@@ -48,7 +48,7 @@ pub struct Args {
     /// Maps to use instead of the experiment's default list (map files or .mtr files).
     #[arg(long = "map")]
     pub maps: Vec<PathBuf>,
-    /// Only these cameras (comma separated: reactive,io-25,io-50,var,mtr,mtr-noghost,upper).
+    /// Only these cameras (comma separated: reactive,io-25,io-50,var,mtr,mtr-noghost,upper,oracle).
     #[arg(long, value_delimiter = ',')]
     pub cameras: Vec<String>,
     /// Worker threads (default: all cores). Results do not depend on it, timings do.
@@ -314,9 +314,7 @@ fn run_named_in_pool(
         .collect::<anyhow::Result<_>>()?;
     ui.note(format!("maps ready in {:.1} s", t0.elapsed().as_secs_f64()));
     let (mut scenarios, sweep) = preset(name, scenes.len(), quick).expect("checked above");
-    if !filter.is_empty() {
-        scenarios.retain(|s| filter.contains(&s.camera));
-    }
+    scenarios = mtr_sim::experiment::select_cameras(scenarios, &filter);
     let spec = ExperimentSpec {
         name: name.into(),
         scenarios,

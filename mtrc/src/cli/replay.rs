@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 pub struct Args {
     /// The map: a map file (compiled on the fly) or a `.mtr` file.
     pub map: PathBuf,
-    /// Camera: reactive, io-25, io-50, var, mtr, mtr-noghost or upper.
+    /// Camera: reactive, io-25, io-50, var, mtr, mtr-noghost, upper or oracle.
     #[arg(long, default_value = "mtr")]
     pub camera: String,
     /// Steps to simulate.
@@ -102,7 +102,9 @@ pub fn replay(
     let nframes = frames.unwrap_or(if png { 12 } else { 120 }).clamp(1, steps);
     let every = (steps / nframes).max(1);
     let mut recorded: Vec<Frame> = Vec::new();
+    let mut timeline: Vec<u32> = Vec::with_capacity(steps as usize);
     let mut rec = |f: &Frame| {
+        timeline.push(f.visible.iter().filter(|v| **v).count() as u32);
         if f.step.is_multiple_of(every) && recorded.len() < nframes as usize {
             recorded.push(f.clone());
         }
@@ -145,10 +147,10 @@ pub fn replay(
         res.visibility
     );
     let bytes = if png {
-        mtr_sim::replay::png_strip(env, &cam.view, &recorded, 4, 360)
+        mtr_sim::replay::png_strip(env, &cam.view, &recorded, &timeline, 4, 360)
             .context("cannot encode the PNG")?
     } else {
-        mtr_sim::replay::svg(env, &cam.view, &recorded, &title, 0.15).into_bytes()
+        mtr_sim::replay::svg(env, &cam.view, &recorded, &timeline, &title, 0.15).into_bytes()
     };
     super::write_output(out, &bytes)?;
     ui.summary(format!(

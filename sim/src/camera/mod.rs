@@ -8,6 +8,7 @@
 //! unlimited-speed upper bound) and stays in free space. A camera that sees
 //! no target and has nothing else to go on stays where it is.
 pub mod io;
+pub mod oracle;
 pub mod reactive;
 pub mod var;
 
@@ -32,6 +33,9 @@ pub struct Observation<'a> {
     pub seen: &'a [Seen],
     /// Total number of targets (known to every camera, as in the paper).
     pub group_size: u32,
+    /// Every target's true position, seen or not. Only the oracle camera
+    /// ([`oracle`]) reads it; every other camera plans from `seen` alone.
+    pub truth: &'a [V2],
 }
 
 /// Parameters every camera shares.
