@@ -79,7 +79,8 @@ impl RunLoss {
             }
         }
         let w = lost_window(steps) as usize;
-        out.lost = steps > 0 && visible.len() >= w && visible[visible.len() - w..].iter().all(|&n| n == 0);
+        out.lost =
+            steps > 0 && visible.len() >= w && visible[visible.len() - w..].iter().all(|&n| n == 0);
         let vel: Vec<[f32; 2]> = positions
             .windows(2)
             .map(|p| [p[1][0] - p[0][0], p[1][1] - p[0][1]])
@@ -232,9 +233,11 @@ mod tests {
         // Never reacquired anywhere: empty.
         assert_eq!(LossSummary::of(&[b]).reacquire_steps_median, None);
         // p95 by nearest rank of 1..=20: the 19th value.
-        let mut c = RunLoss::default();
-        c.accel = (1..=20).map(|x| x as f32).collect();
-        c.steps = 21;
+        let c = RunLoss {
+            accel: (1..=20).map(|x| x as f32).collect(),
+            steps: 21,
+            ..RunLoss::default()
+        };
         assert_eq!(LossSummary::of(&[c]).camera_accel_p95, 19.0);
     }
 }

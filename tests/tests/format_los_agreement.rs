@@ -29,7 +29,7 @@ fn one_rule_matches_brute_force_on_compiler_queries() {
         .parent()
         .unwrap()
         .to_path_buf();
-    let mut maps: Vec<PathBuf> = [
+    let maps: Vec<PathBuf> = [
         "maps/bars.geojson",
         "maps/islands.geojson",
         "maps/external/maze-32-32-2.map",
@@ -88,7 +88,12 @@ fn one_rule_matches_brute_force_on_compiler_queries() {
             for (x, y) in [(pa, pb), (pb, pq)] {
                 let (xf, yf) = ([x[0] as f32, x[1] as f32], [y[0] as f32, y[1] as f32]);
                 let got = m.line_of_sight(xf, yf);
-                assert_eq!(got, oracle.line_of_sight(xf, yf), "{}: {x:?} -> {y:?}", p.display());
+                assert_eq!(
+                    got,
+                    oracle.line_of_sight(xf, yf),
+                    "{}: {x:?} -> {y:?}",
+                    p.display()
+                );
                 assert_eq!(adapter.los(x, y), got, "{}: {x:?} -> {y:?}", p.display());
                 checked += 1;
                 visible += u32::from(got);

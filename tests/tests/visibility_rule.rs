@@ -97,9 +97,12 @@ fn check(name: &str, bytes: &[u8]) -> Tally {
         let x = m.cell_center(cell);
         for e in m.entries(cell) {
             let len = f64::from(m.path_length(e.mtr));
-            if !(0.0 <= e.s && e.s <= e.t && e.t <= 1.0) || !(len > 0.0) {
-                t.failures
-                    .push(format!("{name}: cell {cell} MTR {}: bad entry {e:?}", e.mtr));
+            let ok = (0.0 <= e.s && e.s <= e.t && e.t <= 1.0) && len > 0.0;
+            if !ok {
+                t.failures.push(format!(
+                    "{name}: cell {cell} MTR {}: bad entry {e:?}",
+                    e.mtr
+                ));
                 continue;
             }
             let stored = |u: f64| (f64::from(e.s)..=f64::from(e.t)).contains(&u);
@@ -261,7 +264,12 @@ fn stored_intervals_are_the_runtime_rule_on_shared_external_maps() {
         .into_iter()
         .filter(|p| p.extension().is_some_and(|e| e != "md"))
         .collect();
-    assert!(files.len() >= 30, "{}: only {} maps", dir.display(), files.len());
+    assert!(
+        files.len() >= 30,
+        "{}: only {} maps",
+        dir.display(),
+        files.len()
+    );
     run(&files);
 }
 

@@ -1,6 +1,9 @@
 //! `mtrc demo [--out DIR]`: the tour. Compiles the four bundled maps, runs
-//! the quick Fig. 6 experiment (every camera, every environment), draws a
-//! replay of the MTR camera, and prints what each output is and where it is.
+//! a shortened Fig. 6 experiment ([`DEMO_CAMERAS`], every environment,
+//! [`DEMO_RUNS`] runs × [`DEMO_STEPS`] steps: long enough that the cameras
+//! rank as at the paper's protocol, short enough for about a minute on two
+//! cores), draws a replay of the MTR camera, and prints what each output
+//! is, where it is, and how its protocol differs from the paper's.
 use super::Ui;
 use super::experiment::{BUNDLED, bundled_map, run_named};
 use anyhow::Context;
@@ -13,9 +16,23 @@ pub struct Args {
     #[arg(long, short, default_value = "demo-out")]
     pub out: PathBuf,
     /// Steps per run of the short experiment.
-    #[arg(long, default_value_t = 150)]
+    #[arg(long, default_value_t = DEMO_STEPS)]
     pub steps: u32,
+    /// Runs per data point of the short experiment.
+    #[arg(long, default_value_t = DEMO_RUNS)]
+    pub runs: u32,
 }
+
+/// The demo's cameras. Left out: the IO cameras (their planning costs
+/// about 17× the MTR camera's, so they alone would take the minute) and
+/// the MTR camera without ghosts (whether ghosts help depends on whether a
+/// run loses the group for good, which takes many runs to measure: in 4 runs
+/// it came out either way; `mtrc experiment fig7`).
+pub const DEMO_CAMERAS: [&str; 5] = ["reactive", "var", "mtr", "upper", "oracle"];
+/// Runs per data point of the demo's experiment.
+pub const DEMO_RUNS: u32 = 4;
+/// Steps per run of the demo's experiment.
+pub const DEMO_STEPS: u32 = 5000;
 
 pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
     let t0 = Instant::now();
@@ -50,20 +67,38 @@ pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
         );
         mtr_paths.push(dst);
     }
+    if a.runs == 0 || a.steps == 0 {
+        return Err(super::bad_input(anyhow::anyhow!(
+            "--runs and --steps must be at least 1"
+        )));
+    }
     println!(
-        "\n2. A short version of the paper's Fig. 6: 50 targets, 7 cameras, 4 environments, 2 runs × {} steps each.",
+        "\n2. A shortened version of the paper's Fig. 6: 50 targets, {} cameras, 4 environments, {} runs × {} steps per data point.",
+        DEMO_CAMERAS.len(),
+        a.runs,
         a.steps
     );
     println!(
-        "   (The paper's protocol is 32 runs × 10,000 steps: `mtrc experiment fig6 --out DIR`.)"
+        "   The paper's protocol is 32 runs × 10,000 steps with the IO-25 and IO-50 cameras too (`mtrc experiment fig6 --out DIR`,"
     );
+    println!(
+        "   about an hour on two cores; RESULTS.md). Here: {:.0}× fewer simulated steps per data point, no IO cameras (their planning",
+        (32.0 * 10_000.0) / (a.runs as f64 * a.steps as f64)
+    );
+    println!(
+        "   alone costs about 17× the MTR camera's) and no mtr-noghost (whether ghosts help shows only over many runs: `experiment fig7`)."
+    );
+    println!(
+        "   Few but long runs keep the cameras in RESULTS.md's order; the numbers themselves move by a few hundredths."
+    );
+    let cameras: Vec<String> = DEMO_CAMERAS.iter().map(|c| c.to_string()).collect();
     let files = run_named(
         "fig6",
         &mtr_paths,
-        2,
+        a.runs,
         a.steps,
         1,
-        &[],
+        &cameras,
         true,
         out,
         None,
@@ -92,9 +127,14 @@ pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
         "\n   Cameras: reactive = centre what you see; io-k = sample k predicted futures; var = disc roadmap with"
     );
     println!(
-        "   occlusion risk; mtr = the runtime planner on the compiled MTRs (mtr-noghost: without ghost targets);"
+        "   occlusion risk; mtr = the runtime planner on the compiled MTRs, with ghost targets;"
     );
-    println!("   upper = the MTR planner with no speed limit (an upper bound).");
+    println!(
+        "   upper = the MTR planner with no speed limit (the paper's upper bound); oracle = knows where every"
+    );
+    println!(
+        "   target is, moves instantly and takes the best pose each step (a ceiling for every camera)."
+    );
     println!("\n3. A replay of the MTR camera following the group in `islands`:");
     let islands = &mtr_paths[2];
     let svg = out.join("replay-islands-mtr.svg");

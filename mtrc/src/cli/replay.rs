@@ -2,10 +2,11 @@
 //! runs one simulation and draws it — an animated SVG (`.svg`, loops in a
 //! browser) or a strip of PNG frames (`.png`). Frames show obstacles, the
 //! targets (filled when the camera sees them, hollow when not), ghost
-//! targets (orange rings), the camera and its view cone, the path it
-//! follows (for MTR cameras the supporting path of its current MTR, via
-//! `MtrMap::path_vertices`), and the flock's goal (which the camera does
-//! not know).
+//! targets (orange rings), the camera and the region it actually sees (its
+//! view cone clipped by the obstacles), the path it follows (for MTR cameras
+//! the supporting path of its current MTR, via `MtrMap::path_vertices`), and
+//! the flock's goal (which the camera does not know); below the map, a
+//! timeline of the run's blind steps, and a legend.
 use super::Ui;
 use super::experiment::load_scene;
 use anyhow::Context;
