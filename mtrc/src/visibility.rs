@@ -80,11 +80,7 @@ impl Visibility {
     /// [Unit: world coordinates]
     #[inline]
     pub fn los(&self, a: Point, b: Point) -> bool {
-        line_of_sight(
-            self,
-            [a[0] as f32, a[1] as f32],
-            [b[0] as f32, b[1] as f32],
-        )
+        line_of_sight(self, [a[0] as f32, a[1] as f32], [b[0] as f32, b[1] as f32])
     }
 }
 

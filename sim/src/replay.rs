@@ -47,7 +47,13 @@ pub fn blind_runs(timeline: &[u32]) -> Vec<(usize, usize)> {
 fn region_path(poly: &[V2]) -> String {
     let mut d = String::new();
     for (i, p) in poly.iter().enumerate() {
-        let _ = write!(d, "{}{:.2},{:.2}", if i == 0 { "M" } else { "L" }, p[0], p[1]);
+        let _ = write!(
+            d,
+            "{}{:.2},{:.2}",
+            if i == 0 { "M" } else { "L" },
+            p[0],
+            p[1]
+        );
     }
     d.push('Z');
     d
@@ -108,7 +114,10 @@ pub fn svg(
     let (w, h) = (env.width() as f32 * cs, env.height() as f32 * cs);
     let scale = (900.0 / w.max(h)).clamp(1.0, 40.0);
     let map_h = h * scale + 28.0;
-    let (pw, ph) = (w.max(1.0) * scale, map_h + 26.0 + TIMELINE_PX + LEGEND_PX + 8.0);
+    let (pw, ph) = (
+        w.max(1.0) * scale,
+        map_h + 26.0 + TIMELINE_PX + LEGEND_PX + 8.0,
+    );
     let pw = pw.max(640.0);
     let mut s = String::new();
     let _ = writeln!(
@@ -342,7 +351,11 @@ fn svg_legend(s: &mut String, y: f32, pw: f32) {
             x = 8.0;
             cy += 18.0;
         }
-        s.push_str(&mark.replace("{X}", &format!("{x:.1}")).replace("{Y}", &format!("{cy:.1}")));
+        s.push_str(
+            &mark
+                .replace("{X}", &format!("{x:.1}"))
+                .replace("{Y}", &format!("{cy:.1}")),
+        );
         let _ = write!(
             s,
             r#"<text x="{:.1}" y="{:.1}" font-size="12">{label}</text>"#,
@@ -351,7 +364,11 @@ fn svg_legend(s: &mut String, y: f32, pw: f32) {
         );
         x += wi;
     };
-    item(s, r##"<circle cx="{X}" cy="{Y}" r="5" fill="#c0392b"/>"##.into(), "camera");
+    item(
+        s,
+        r##"<circle cx="{X}" cy="{Y}" r="5" fill="#c0392b"/>"##.into(),
+        "camera",
+    );
     item(
         s,
         r##"<rect x="{X}" y="{Y}" width="10" height="8" transform="translate(-5,-4)" fill="#e74c3c" fill-opacity="0.3" stroke="#e74c3c"/>"##.into(),
@@ -362,15 +379,21 @@ fn svg_legend(s: &mut String, y: f32, pw: f32) {
         r##"<rect x="{X}" y="{Y}" width="10" height="8" transform="translate(-5,-4)" fill="none" stroke="#e74c3c" stroke-opacity="0.5" stroke-dasharray="2 2"/>"##.into(),
         "view cone",
     );
-    item(s, r##"<circle cx="{X}" cy="{Y}" r="4" fill="#1f77b4"/>"##.into(), "target seen");
     item(
         s,
-        r##"<circle cx="{X}" cy="{Y}" r="4" fill="none" stroke="#999" stroke-width="1.2"/>"##.into(),
+        r##"<circle cx="{X}" cy="{Y}" r="4" fill="#1f77b4"/>"##.into(),
+        "target seen",
+    );
+    item(
+        s,
+        r##"<circle cx="{X}" cy="{Y}" r="4" fill="none" stroke="#999" stroke-width="1.2"/>"##
+            .into(),
         "not seen",
     );
     item(
         s,
-        r##"<circle cx="{X}" cy="{Y}" r="4" fill="none" stroke="#e67e22" stroke-width="1.5"/>"##.into(),
+        r##"<circle cx="{X}" cy="{Y}" r="4" fill="none" stroke="#e67e22" stroke-width="1.5"/>"##
+            .into(),
         "ghost",
     );
     item(
@@ -624,8 +647,18 @@ pub fn png_strip(
             4 => cv.disc(cx, cy, 4.0, [230, 126, 34], true),
             5 => cv.line((cx - 6.0, cy), (cx + 6.0, cy), 2.0, [31, 95, 191]),
             6 => {
-                cv.line((cx - 3.0, cy - 3.0), (cx + 3.0, cy + 3.0), 1.5, [39, 174, 96]);
-                cv.line((cx - 3.0, cy + 3.0), (cx + 3.0, cy - 3.0), 1.5, [39, 174, 96]);
+                cv.line(
+                    (cx - 3.0, cy - 3.0),
+                    (cx + 3.0, cy + 3.0),
+                    1.5,
+                    [39, 174, 96],
+                );
+                cv.line(
+                    (cx - 3.0, cy + 3.0),
+                    (cx + 3.0, cy - 3.0),
+                    1.5,
+                    [39, 174, 96],
+                );
             }
             _ => cv.rect(lx, ly, 12, 9, [192, 57, 43]),
         }

@@ -192,7 +192,11 @@ pub fn markdown(title: &str, rows: &[Row], sweep: Sweep) -> String {
                 if !x.is_finite() {
                     "–".into()
                 } else if mixed_protocol(rows, r) {
-                    format!("{x:.3} (oracle at {} × {})", oracle_of(rows, r).map_or(0, |o| o.runs), oracle_of(rows, r).map_or(0, |o| o.steps))
+                    format!(
+                        "{x:.3} (oracle at {} × {})",
+                        oracle_of(rows, r).map_or(0, |o| o.runs),
+                        oracle_of(rows, r).map_or(0, |o| o.steps)
+                    )
                 } else {
                     format!("{x:.3}")
                 }
@@ -207,15 +211,16 @@ pub fn markdown(title: &str, rows: &[Row], sweep: Sweep) -> String {
     );
     // The heading and legend are written above; the table follows.
     table(&mut s, "", &|r| {
-            format!(
-                "{} · {} · {} · {} · {}",
-                fmt_opt(r.blind_step_fraction, 3),
-                fmt_opt(r.longest_blind_steps, 0),
-                fmt_opt(r.reacquire_steps_median, 0),
-                r.runs_lost.map_or("–".to_string(), |x| format!("{x}/{}", r.runs)),
-                fmt_opt(r.camera_accel_p95, 3)
-            )
-        });
+        format!(
+            "{} · {} · {} · {} · {}",
+            fmt_opt(r.blind_step_fraction, 3),
+            fmt_opt(r.longest_blind_steps, 0),
+            fmt_opt(r.reacquire_steps_median, 0),
+            r.runs_lost
+                .map_or("–".to_string(), |x| format!("{x}/{}", r.runs)),
+            fmt_opt(r.camera_accel_p95, 3)
+        )
+    });
     if mixed {
         table(&mut s, "Protocol (runs × steps per data point)", &|r| {
             format!("{} × {}", r.runs, r.steps)

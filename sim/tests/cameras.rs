@@ -119,7 +119,7 @@ fn io_keeps_the_group_in_view_and_turns_toward_it() {
         pose,
         seen: &seen,
         group_size: 9,
-            truth: &[],
+        truth: &[],
     });
     assert!(geom::dist(next.pos, pose.pos) <= p.speed + 1e-5);
     let seen_now = seen

@@ -247,10 +247,12 @@ mod tests {
         let mut strictly_better = 0;
         for _ in 0..40 {
             let targets: Vec<V2> = (0..12)
-                .map(|_| loop {
-                    let q = [rng.range(1.0, 17.0), rng.range(1.0, 8.0)];
-                    if env.free_at(q) {
-                        break q;
+                .map(|_| {
+                    loop {
+                        let q = [rng.range(1.0, 17.0), rng.range(1.0, 8.0)];
+                        if env.free_at(q) {
+                            break q;
+                        }
                     }
                 })
                 .collect();
