@@ -168,10 +168,13 @@ pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
         r.visibility
     );
     println!(
-        "   targets (where the planner guesses hidden ones are), red = camera and its view cone, blue line = the"
+        "   targets (where the planner guesses hidden ones are), red dot = camera, pink = what it sees (its view cone"
     );
     println!(
-        "   supporting path of the MTR the camera follows, green × = the group's goal (unknown to the camera)."
+        "   clipped by the walls), blue line = the supporting path of the MTR the camera follows, green × = the group's"
+    );
+    println!(
+        "   goal (unknown to the camera); the bar below: red where the camera saw no target, over the whole run."
     );
     println!("\nOutputs:");
     println!("   table   {}", files[1].display());
