@@ -2,11 +2,12 @@
 //! runs one simulation and draws it — an animated SVG (`.svg`, loops in a
 //! browser) or a strip of PNG frames (`.png`). Frames show obstacles, the
 //! targets (filled when the camera sees them, hollow when not), ghost
-//! targets (orange rings), the camera and its view cone, the path it
-//! follows (for MTR cameras the supporting path of its current MTR, via
-//! `MtrMap::path_vertices`), and the flock's goal (which the camera does
-//! not know). A map file is compiled with the same compile options and
-//! defaults as `mtrc compile`.
+//! targets (orange rings), the camera and the region it actually sees (its
+//! view cone clipped by the obstacles), the path it follows (for MTR cameras
+//! the supporting path of its current MTR, via `MtrMap::path_vertices`), and
+//! the flock's goal (which the camera does not know); below the map, a
+//! timeline of the run's blind steps, and a legend. A map file is compiled
+//! with the same compile options and defaults as `mtrc compile`.
 use super::Ui;
 use super::experiment::load_scene;
 use anyhow::Context;
@@ -25,7 +26,7 @@ Examples:
 pub struct Args {
     /// The map: a map file (compiled on the fly) or a `.mtr` file.
     pub map: PathBuf,
-    /// Camera: reactive, io-25, io-50, var, mtr, mtr-noghost, mtr-nosearch or upper.
+    /// Camera: reactive, io-25, io-50, var, mtr, mtr-noghost, mtr-nosearch, upper or oracle.
     #[arg(long, default_value = "mtr")]
     pub camera: String,
     /// Steps to simulate.
@@ -148,7 +149,9 @@ pub fn replay_with(
     let nframes = frames.unwrap_or(if png { 12 } else { 120 }).clamp(1, steps);
     let every = (steps / nframes).max(1);
     let mut recorded: Vec<Frame> = Vec::new();
+    let mut timeline: Vec<u32> = Vec::with_capacity(steps as usize);
     let mut rec = |f: &Frame| {
+        timeline.push(f.visible.iter().filter(|v| **v).count() as u32);
         if f.step.is_multiple_of(every) && recorded.len() < nframes as usize {
             recorded.push(f.clone());
         }
@@ -192,10 +195,10 @@ pub fn replay_with(
         res.visibility
     );
     let bytes = if png {
-        mtr_sim::replay::png_strip(env, &cam.view, &recorded, 4, 360)
+        mtr_sim::replay::png_strip(env, &cam.view, &recorded, &timeline, 4, 360)
             .context("cannot encode the PNG")?
     } else {
-        mtr_sim::replay::svg(env, &cam.view, &recorded, &title, 0.15).into_bytes()
+        mtr_sim::replay::svg(env, &cam.view, &recorded, &timeline, &title, 0.15).into_bytes()
     };
     super::write_output(out, &bytes)?;
     ui.summary(format!(
