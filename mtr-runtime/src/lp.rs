@@ -147,28 +147,11 @@ impl<const M: usize, const N: usize> Lp<M, N> {
 
     /// An empty problem (0 rows, 0 variables).
     pub const fn new() -> Self {
-        Lp {
-            m: 0,
-            n: 0,
-            c: [0.0; N],
-            lo: [0.0; N],
-            hi: [0.0; N],
-            rlo: [0.0; M],
-            rhi: [0.0; M],
-            ts: [[0.0; N]; M],
-            tl: [[0.0; M]; M],
-            ds: [0.0; N],
-            dl: [0.0; M],
-            xs: [0.0; N],
-            xl: [0.0; M],
-            art: [0.0; M],
-            basis: [0; M],
-            pos_s: [usize::MAX; N],
-            pos_l: [usize::MAX; M],
-            status: LpStatus::InvalidInput,
-            iterations: 0,
-            objective: 0.0,
-        }
+        let mut lp = Self::zeroed();
+        lp.pos_s = [usize::MAX; N];
+        lp.pos_l = [usize::MAX; M];
+        lp.status = LpStatus::InvalidInput;
+        lp
     }
 
     /// Start a new problem with `rows` rows and `vars` structural variables,

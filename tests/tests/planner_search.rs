@@ -16,8 +16,8 @@
 mod planner_util;
 
 use mtr_runtime::planner::search::SEARCH_AFTER;
-use mtr_runtime::{CameraPose, MtrMap, Planner, PlannerConfig, Status, TargetObs, sees};
-use planner_util::{Walker, ascii_map, compile_bytes, config};
+use mtr_runtime::{CameraPose, MtrMap, PlannerConfig, Status};
+use planner_util::{Walker, ascii_map, compile_bytes, config, simulate_at};
 
 /// A square ring corridor, 7 cells wide, round a 24 × 24 block.
 fn ring_rows() -> Vec<String> {
@@ -56,8 +56,8 @@ struct Outcome {
     status: Vec<Status>,
 }
 
-/// Frames of one run; the walkers move at `speed(frame)` (world units/s);
-/// the camera's speed limit and free space are checked every frame.
+/// Frames of one run with the walkers at `speed(frame)`; the camera's speed
+/// limit and free space are checked every frame (`simulate_at`).
 fn run(
     map: MtrMap,
     cfg: PlannerConfig,
@@ -66,42 +66,12 @@ fn run(
     frames: usize,
     speed: impl Fn(usize) -> f32,
 ) -> Outcome {
-    let mut planner: Planner<32, 20> = Planner::new(map, cfg, start);
-    let mut pose = start;
-    let mut out = Outcome {
-        visible: vec![],
-        poses: vec![],
-        status: vec![],
-    };
-    let step = cfg.camera_speed * cfg.dt;
-    for f in 0..frames {
-        let seen: Vec<TargetObs> = walkers
-            .iter()
-            .filter(|w| sees(&map, &pose, &cfg.view, w.pos))
-            .map(|w| TargetObs {
-                pos: w.pos,
-                vel: w.vel,
-            })
-            .collect();
-        let o = planner.step(&seen, walkers.len() as u32);
-        let moved = (o.pose.pos[0] - pose.pos[0]).hypot(o.pose.pos[1] - pose.pos[1]);
-        assert!(moved <= step * 1.001 + 1e-4, "frame {f}: moved {moved}");
-        let cell = map.cell_at(o.pose.pos).expect("camera on the map");
-        assert!(map.is_free(cell), "frame {f}: camera in a wall");
-        pose = o.pose;
-        for w in walkers.iter_mut() {
-            w.step(speed(f), cfg.dt);
-        }
-        out.visible.push(
-            walkers
-                .iter()
-                .filter(|w| sees(&map, &pose, &cfg.view, w.pos))
-                .count(),
-        );
-        out.poses.push(pose);
-        out.status.push(o.status);
+    let r = simulate_at::<32, 20>(map, cfg, start, walkers, frames, speed);
+    Outcome {
+        poses: r.outputs.iter().map(|o| o.pose).collect(),
+        status: r.outputs.iter().map(|o| o.status).collect(),
+        visible: r.visible,
     }
-    out
 }
 
 /// The ring run: frames 0..60 walk at v_T with the camera behind the

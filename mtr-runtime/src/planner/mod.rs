@@ -248,6 +248,56 @@ pub struct StepOutput {
     pub plan_len: u32,
 }
 
+/// The read-only accessors both planner forms share (over `self.st` and
+/// `self.positions()`).
+macro_rules! accessors {
+    () => {
+        /// The configuration in use (after sanitising).
+        pub fn config(&self) -> &PlannerConfig {
+            &self.st.cfg
+        }
+
+        /// The camera's current pose.
+        pub fn pose(&self) -> CameraPose {
+            self.st.pose
+        }
+
+        /// Ghost targets placed in the last step. [Unit: world units]
+        pub fn ghosts(&self) -> &[[f32; 2]] {
+            self.positions()
+                .get(self.st.n_vis..self.st.n)
+                .unwrap_or(&[])
+        }
+
+        /// All targets (visible first, then ghosts) of the last step.
+        pub fn targets(&self) -> &[[f32; 2]] {
+            self.positions().get(..self.st.n).unwrap_or(&[])
+        }
+
+        /// The MTR whose path the camera is on; `None` while off path.
+        pub fn current_mtr(&self) -> Option<u32> {
+            self.st.current_mtr()
+        }
+
+        /// While the camera searches (nothing in view): its goal and the
+        /// belief's size; `None` otherwise.
+        pub fn search_info(&self) -> Option<SearchInfo> {
+            self.st.search_info()
+        }
+
+        /// The group may be in MTR `mtr` (it is in the search's belief);
+        /// false when not searching.
+        pub fn maybe_in(&self, mtr: u32) -> bool {
+            self.st.maybe_in(mtr)
+        }
+
+        /// The current plan: camera positions for this step onward (world units).
+        pub fn plan(&self) -> &[[f32; 2]] {
+            self.st.plan()
+        }
+    };
+}
+
 /// The MTR camera planner with all memory inline. `N`: most targets incl.
 /// ghosts; `H`: most steps.
 #[derive(Clone, Debug)]
@@ -266,50 +316,12 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
         }
     }
 
-    /// The configuration in use (after sanitising).
-    pub fn config(&self) -> &PlannerConfig {
-        &self.st.cfg
+    /// Positions of the last step's targets (visible, then ghosts).
+    fn positions(&self) -> &[[f32; 2]] {
+        self.store.pos()
     }
 
-    /// The camera's current pose.
-    pub fn pose(&self) -> CameraPose {
-        self.st.pose
-    }
-
-    /// Ghost targets placed in the last step. [Unit: world units]
-    pub fn ghosts(&self) -> &[[f32; 2]] {
-        self.store
-            .pos()
-            .get(self.st.n_vis..self.st.n)
-            .unwrap_or(&[])
-    }
-
-    /// All targets (visible first, then ghosts) of the last step.
-    pub fn targets(&self) -> &[[f32; 2]] {
-        self.store.pos().get(..self.st.n).unwrap_or(&[])
-    }
-
-    /// The MTR whose path the camera is on; `None` while off path.
-    pub fn current_mtr(&self) -> Option<u32> {
-        self.st.current_mtr()
-    }
-
-    /// While the camera searches (nothing in view): its goal and the
-    /// belief's size; `None` otherwise.
-    pub fn search_info(&self) -> Option<SearchInfo> {
-        self.st.search_info()
-    }
-
-    /// The group may be in MTR `mtr` (it is in the search's belief); false
-    /// when not searching.
-    pub fn maybe_in(&self, mtr: u32) -> bool {
-        self.st.maybe_in(mtr)
-    }
-
-    /// The current plan: camera positions for this step onward (world units).
-    pub fn plan(&self) -> &[[f32; 2]] {
-        self.st.plan()
-    }
+    accessors!();
 
     /// One frame: what the camera sees now → where it goes and looks.
     pub fn step(&mut self, seen: &[TargetObs], group_size: u32) -> StepOutput {
@@ -365,47 +377,12 @@ impl<'m, 'b> BufPlanner<'m, 'b> {
         self.w.cap
     }
 
-    /// The configuration in use (after sanitising).
-    pub fn config(&self) -> &PlannerConfig {
-        &self.st.cfg
+    /// Positions of the last step's targets (visible, then ghosts).
+    fn positions(&self) -> &[[f32; 2]] {
+        self.w.pos
     }
 
-    /// The camera's current pose.
-    pub fn pose(&self) -> CameraPose {
-        self.st.pose
-    }
-
-    /// Ghost targets placed in the last step. [Unit: world units]
-    pub fn ghosts(&self) -> &[[f32; 2]] {
-        self.w.pos.get(self.st.n_vis..self.st.n).unwrap_or(&[])
-    }
-
-    /// All targets (visible first, then ghosts) of the last step.
-    pub fn targets(&self) -> &[[f32; 2]] {
-        self.w.pos.get(..self.st.n).unwrap_or(&[])
-    }
-
-    /// The MTR whose path the camera is on; `None` while off path.
-    pub fn current_mtr(&self) -> Option<u32> {
-        self.st.current_mtr()
-    }
-
-    /// While the camera searches (nothing in view): its goal and the
-    /// belief's size; `None` otherwise.
-    pub fn search_info(&self) -> Option<SearchInfo> {
-        self.st.search_info()
-    }
-
-    /// The group may be in MTR `mtr` (it is in the search's belief); false
-    /// when not searching.
-    pub fn maybe_in(&self, mtr: u32) -> bool {
-        self.st.maybe_in(mtr)
-    }
-
-    /// The current plan: camera positions for this step onward (world units).
-    pub fn plan(&self) -> &[[f32; 2]] {
-        self.st.plan()
-    }
+    accessors!();
 
     /// One frame: what the camera sees now → where it goes and looks.
     pub fn step(&mut self, seen: &[TargetObs], group_size: u32) -> StepOutput {

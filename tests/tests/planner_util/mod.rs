@@ -85,6 +85,19 @@ pub fn simulate<const N: usize, const H: usize>(
     walkers: &mut [Walker],
     frames: usize,
 ) -> Run {
+    simulate_at::<N, H>(map, cfg, start, walkers, frames, |_| cfg.target_speed)
+}
+
+/// [`simulate`] with the walkers moving at `speed(frame)` (world units/s;
+/// above v_T^max for a scripted sprint).
+pub fn simulate_at<const N: usize, const H: usize>(
+    map: MtrMap,
+    cfg: PlannerConfig,
+    start: CameraPose,
+    walkers: &mut [Walker],
+    frames: usize,
+    speed: impl Fn(usize) -> f32,
+) -> Run {
     let mut planner: Planner<N, H> = Planner::new(map, cfg, start);
     let mut pose = start;
     let mut run = Run {
@@ -121,7 +134,7 @@ pub fn simulate<const N: usize, const H: usize>(
         assert!(out.pose.heading.is_finite());
         pose = out.pose;
         for w in walkers.iter_mut() {
-            w.step(cfg.target_speed, cfg.dt);
+            w.step(speed(f), cfg.dt);
         }
         run.visible.push(
             walkers
