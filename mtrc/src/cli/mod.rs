@@ -123,9 +123,26 @@ pub struct MapArgs {
     #[arg(long, value_enum, default_value_t = ObstacleSide::Dark)]
     pub obstacle: ObstacleSide,
     /// Force the input format instead of guessing it from the extension: one
-    /// of movingai, png, pnm, geojson, earcut, poly, acd2d, obj, mesh.
+    /// of movingai, png, pnm, geojson, earcut, poly, acd2d, obj, mesh, tiled.
     #[arg(long, value_name = "FORMAT", value_parser = parse_format)]
     pub format: Option<mtrc::read::Format>,
+    /// Tiled levels: a layer (or group) whose tiles and objects all block,
+    /// instead of the collides/collision/solid/blocked property convention.
+    /// Repeat for several layers.
+    #[arg(long = "tiled-layer", value_name = "NAME")]
+    pub tiled_layer: Vec<String>,
+    /// GeoJSON without a boundary feature: `bbox` bounds the map by the
+    /// obstacles' box plus a margin (with a warning); by default such a map
+    /// is refused.
+    #[arg(long, value_enum, value_name = "bbox")]
+    pub boundary: Option<BoundaryArg>,
+}
+
+/// What bounds a GeoJSON map without a boundary feature.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BoundaryArg {
+    /// The obstacles' bounding box plus a margin.
+    Bbox,
 }
 
 /// Which bitmap pixels are obstacles.
@@ -152,11 +169,27 @@ impl MapArgs {
             threshold: self.threshold,
             obstacle_dark: self.obstacle == ObstacleSide::Dark,
             format: self.format,
+            tiled_layers: self.tiled_layer.clone(),
+            boundary: match self.boundary {
+                Some(BoundaryArg::Bbox) => mtrc::read::Boundary::Bbox,
+                None => mtrc::read::Boundary::Required,
+            },
         }
     }
-    /// Reads a map; errors are bad input (exit status 2).
+    /// Reads a map; errors are bad input (exit status 2). A GeoJSON map
+    /// bounded by `--boundary bbox` gets a `warning:` line on stderr.
     pub fn read(&self, path: &std::path::Path) -> anyhow::Result<mtrc::map::Map> {
-        mtrc::read::read_map(path, &self.read_options()).map_err(bad_input)
+        let map = mtrc::read::read_map(path, &self.read_options()).map_err(bad_input)?;
+        if self.boundary == Some(BoundaryArg::Bbox)
+            && map.polygons.as_ref().is_some_and(|p| p.boundary.is_none())
+        {
+            eprintln!(
+                "warning: {}: no boundary feature; the map is bounded by the obstacles' box plus a margin of {}% of its larger side (--boundary bbox)",
+                path.display(),
+                mtrc::raster::MARGIN_FRACTION * 100.0
+            );
+        }
+        Ok(map)
     }
 }
 

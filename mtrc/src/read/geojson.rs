@@ -1,7 +1,10 @@
 //! GeoJSON polygon maps.
 //!
 //! Accepted: a `FeatureCollection`, a single `Feature`, or a bare `Polygon` /
-//! `MultiPolygon` geometry. Every polygon is an obstacle (its holes are free
+//! `MultiPolygon` geometry. A map needs a boundary feature: without one it
+//! is refused (the message names `"properties": {"role": "boundary"}`)
+//! unless [`Boundary::Bbox`] asks for the obstacles' box grown by a margin,
+//! which the command line accepts with a `warning:`. Every polygon is an obstacle (its holes are free
 //! again), except a feature whose `properties.role` is `"boundary"`: that
 //! one polygon (with holes, which are obstacles) is the outer boundary, and
 //! free space is inside it. At most one boundary. `properties.role` may also
@@ -15,6 +18,7 @@ use super::json::{J, Node, err_at};
 use crate::error::ReadError;
 use crate::map::{Point, Polygon, PolygonMap};
 use crate::raster::clean_ring_with;
+use crate::read::Boundary;
 
 /// Where we are: the file, its bytes (for line:col) and the place named in messages.
 #[derive(Clone, Copy)]
@@ -108,8 +112,11 @@ fn geometry(cx: Ctx<'_>, place: &str, g: &Node) -> Result<Vec<Polygon>, ReadErro
     }
 }
 
+/// The message for a map without a boundary feature.
+const NO_BOUNDARY: &str = "expected a boundary feature: add a Polygon feature with \"properties\": {\"role\": \"boundary\"} around the free space, or pass --boundary bbox to bound the map by the obstacles' box plus a margin";
+
 /// Parses a GeoJSON polygon map.
-pub fn parse(name: &str, bytes: &[u8]) -> Result<PolygonMap, ReadError> {
+pub fn parse(name: &str, bytes: &[u8], boundary: Boundary) -> Result<PolygonMap, ReadError> {
     let cx = Ctx { name, bytes };
     let v = super::json::parse(name, bytes)?;
     let ty = v.get("type").and_then(Node::as_str).unwrap_or("");
@@ -123,6 +130,9 @@ pub fn parse(name: &str, bytes: &[u8]) -> Result<PolygonMap, ReadError> {
         "Feature" => vec![&v],
         "Polygon" | "MultiPolygon" => {
             let obstacles = geometry(cx, "geometry", &v)?;
+            if boundary == Boundary::Required {
+                return Err(cx.err(&v, "top level", NO_BOUNDARY));
+            }
             return Ok(PolygonMap {
                 boundary: None,
                 obstacles,
@@ -185,6 +195,9 @@ pub fn parse(name: &str, bytes: &[u8]) -> Result<PolygonMap, ReadError> {
             "expected at least one polygon feature, found none",
         ));
     }
+    if pm.boundary.is_none() && boundary == Boundary::Required {
+        return Err(cx.err(&v, "top level", NO_BOUNDARY));
+    }
     Ok(pm)
 }
 
@@ -197,7 +210,7 @@ mod tests {
         let src = br#"{"type":"FeatureCollection","features":[
           {"type":"Feature","properties":{"role":"boundary"},"geometry":{"type":"Polygon","coordinates":[[[0,0],[10,0],[10,10],[0,10],[0,0]]]}},
           {"type":"Feature","properties":{},"geometry":{"type":"MultiPolygon","coordinates":[[[[1,1],[2,1],[2,2],[1,1]]],[[[5,5],[7,5],[7,7],[5,7]],[[5.5,5.5],[6.5,5.5],[6,6.5]]]]}}]}"#;
-        let pm = parse("g.geojson", src).unwrap();
+        let pm = parse("g.geojson", src, Boundary::Required).unwrap();
         assert_eq!(pm.boundary.as_ref().unwrap().outer.len(), 4);
         assert_eq!(pm.obstacles.len(), 2);
         assert_eq!(pm.obstacles[1].holes.len(), 1);
@@ -206,17 +219,42 @@ mod tests {
     #[test]
     fn errors_name_line_column_feature_and_ring() {
         let src = b"{\"type\":\"Feature\",\"properties\":null,\n \"geometry\":{\"type\":\"Polygon\",\"coordinates\":[[[0,0],[1,1],[1,0],[0,1]]]}}";
-        let e = parse("g.geojson", src).unwrap_err().to_string();
+        let e = parse("g.geojson", src, Boundary::Bbox)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.starts_with("g.geojson:2:46: feature 0, ring 0: self-intersecting ring"),
             "{e}"
         );
-        let e = parse("g.geojson", b"{\"type\":\n  \"Feature\",,}")
+        let e = parse("g.geojson", b"{\"type\":\n  \"Feature\",,}", Boundary::Bbox)
             .unwrap_err()
             .to_string();
         assert!(
             e.starts_with("g.geojson:2:13: expected a member name in quotes"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_map_without_boundary_is_refused_unless_bbox_is_asked_for() {
+        let src = br#"{"type":"FeatureCollection","features":[
+          {"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[1,1],[2,1],[2,2],[1,1]]]}}]}"#;
+        let e = parse("g.geojson", src, Boundary::Required)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("g.geojson:1:1: top level: expected a boundary feature"),
+            "{e}"
+        );
+        assert!(
+            e.contains(r#""role": "boundary""#) && e.contains("--boundary bbox"),
+            "{e}"
+        );
+        let pm = parse("g.geojson", src, Boundary::Bbox).unwrap();
+        assert!(pm.boundary.is_none());
+        assert_eq!(pm.obstacles.len(), 1);
+        let bare = br#"{"type":"Polygon","coordinates":[[[1,1],[2,1],[2,2],[1,1]]]}"#;
+        assert!(parse("g.geojson", bare, Boundary::Required).is_err());
+        assert!(parse("g.geojson", bare, Boundary::Bbox).is_ok());
     }
 }

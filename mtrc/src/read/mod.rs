@@ -13,6 +13,7 @@
 //! | `.poly` starting with a number | jmlien/acd2d chains ([`poly`]) | rasterized | yes |
 //! | `.obj` | Wavefront OBJ, footprint on the x–z plane ([`obj`]) | rasterized | no |
 //! | `.mesh` | Polyanya navigation mesh v2/v3 ([`mesh`]) | rasterized | no |
+//! | `.tmx` `.tmj`, `.json` with `"type": "map"` | Tiled level ([`tiled`]) | one cell per tile | no |
 //!
 //! Anything else is an
 //! [`ReadError::Unsupported`] error. Grid and bitmap files put row 0 at the
@@ -38,6 +39,7 @@ pub mod obj;
 pub mod pnm;
 pub mod poly;
 pub(crate) mod text;
+pub mod tiled;
 
 /// The largest grid any reader builds: 2^26 cells (64 Mi cells, a
 /// 8192×8192 map; 64 MiB of `bool`). Larger requests fail before allocating.
@@ -64,6 +66,8 @@ pub enum Format {
     Obj,
     /// Polyanya navigation mesh `.mesh`, version 2 or 3.
     Mesh,
+    /// Tiled level, TMX (XML) or TMJ (JSON), orthogonal.
+    Tiled,
 }
 
 impl Format {
@@ -79,10 +83,11 @@ impl Format {
             Format::Acd2dPoly => "acd2d",
             Format::Obj => "obj",
             Format::Mesh => "mesh",
+            Format::Tiled => "tiled",
         }
     }
     /// Every format, in a fixed order.
-    pub const ALL: [Format; 9] = [
+    pub const ALL: [Format; 10] = [
         Format::MovingAi,
         Format::Png,
         Format::Pnm,
@@ -92,6 +97,7 @@ impl Format {
         Format::Acd2dPoly,
         Format::Obj,
         Format::Mesh,
+        Format::Tiled,
     ];
     /// Parses a [`Format::name`].
     pub fn from_name(s: &str) -> Option<Format> {
@@ -127,6 +133,23 @@ pub struct ReadOptions {
     pub obstacle_dark: bool,
     /// Force a format instead of guessing from the extension.
     pub format: Option<Format>,
+    /// Tiled levels: the layers that block (by name; a group counts for
+    /// every layer in it). Empty = the property convention of [`tiled`].
+    pub tiled_layers: Vec<String>,
+    /// GeoJSON without a `role: boundary` feature: refused, or (with
+    /// [`Boundary::Bbox`]) bounded by the obstacles' box grown by a margin.
+    pub boundary: Boundary,
+}
+
+/// What bounds a GeoJSON map that has no boundary feature.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Boundary {
+    /// Refuse the map: a message names the property to add.
+    #[default]
+    Required,
+    /// The obstacles' bounding box grown by
+    /// [`crate::raster::MARGIN_FRACTION`] (callers print a `warning:`).
+    Bbox,
 }
 
 impl Default for ReadOptions {
@@ -136,6 +159,8 @@ impl Default for ReadOptions {
             threshold: 128,
             obstacle_dark: true,
             format: None,
+            tiled_layers: Vec::new(),
+            boundary: Boundary::Required,
         }
     }
 }
@@ -176,13 +201,17 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
 
 /// The hash stored in [`Map::source_hash`]: FNV-1a 64 over the file bytes,
 /// then the format name, the cell size (f64 little-endian bits), threshold
-/// and obstacle side.
+/// and obstacle side, then (only with [`Boundary::Bbox`]) the byte `b`.
+/// Tiled levels hash their external files too (see [`tiled`]).
 pub fn source_hash(bytes: &[u8], format: Format, opts: &ReadOptions) -> u64 {
     let mut h = Fnv1a::default();
     h.write(bytes);
     h.write(format.name().as_bytes());
     h.write(&opts.cell_size().to_bits().to_le_bytes());
     h.write(&[opts.threshold, opts.obstacle_dark as u8]);
+    if opts.boundary == Boundary::Bbox {
+        h.write(b"b");
+    }
     h.0
 }
 
@@ -202,8 +231,18 @@ pub fn detect_format(name: &str, bytes: &[u8]) -> Result<Format, ReadError> {
         "geojson" => Format::GeoJson,
         "json" => match first {
             Some(b'[') => Format::EarcutJson,
+            _ if tiled::looks_like_tiled_json(bytes) => Format::Tiled,
             _ => Format::GeoJson,
         },
+        "tmx" | "tmj" => Format::Tiled,
+        "tsx" | "tsj" | "tx" | "tj" => {
+            return Err(ReadError::Unsupported {
+                file: name.to_string(),
+                msg: format!(
+                    "a .{ext} file is a Tiled tileset or template, not a map; pass the .tmx or .tmj map that uses it"
+                ),
+            });
+        }
         "poly" => match first {
             Some(b'0'..=b'9') => Format::Acd2dPoly,
             _ => Format::Poly,
@@ -214,7 +253,7 @@ pub fn detect_format(name: &str, bytes: &[u8]) -> Result<Format, ReadError> {
             return Err(ReadError::Unsupported {
                 file: name.to_string(),
                 msg: format!(
-                    "cannot tell the format from the extension {:?}; expected one of .map .png .pgm .ppm .pbm .pnm .geojson .json .poly .obj .mesh (or pass --format)",
+                    "cannot tell the format from the extension {:?}; expected one of .map .png .pgm .ppm .pbm .pnm .geojson .json .poly .obj .mesh .tmx .tmj (or pass --format)",
                     ext
                 ),
             });
@@ -257,16 +296,22 @@ pub fn read_map_bytes(
             format!("expected a positive finite cell size, found {cs}"),
         ));
     }
+    let mut hash = source_hash(bytes, format, opts);
     let (grid, polygons) = match format {
         Format::MovingAi => (movingai::parse(name, bytes, cs)?, None),
         Format::Png => (bitmap::parse_png(name, bytes, opts)?, None),
         Format::Pnm => (pnm::parse(name, bytes, opts)?, None),
-        Format::GeoJson => with_raster(name, geojson::parse(name, bytes)?, cs)?,
+        Format::GeoJson => with_raster(name, geojson::parse(name, bytes, opts.boundary)?, cs)?,
         Format::EarcutJson => with_raster(name, earcut::parse(name, bytes)?, cs)?,
         Format::Poly => with_raster(name, poly::parse_polyanya(name, bytes)?, cs)?,
         Format::Acd2dPoly => with_raster(name, poly::parse_acd2d(name, bytes)?, cs)?,
         Format::Obj => (obj::parse(name, bytes, cs)?, None),
         Format::Mesh => (mesh::parse(name, bytes, cs)?, None),
+        Format::Tiled => {
+            let (grid, h) = tiled::parse(name, bytes, opts)?;
+            hash = h;
+            (grid, None)
+        }
     };
     let stem = Path::new(name)
         .file_stem()
@@ -277,7 +322,7 @@ pub fn read_map_bytes(
         name: stem,
         grid,
         polygons,
-        source_hash: source_hash(bytes, format, opts),
+        source_hash: hash,
     })
 }
 
