@@ -324,6 +324,61 @@ const CASES: &[(&str, &str, bool)] = &[
         "unsupported format: cannot tell the format from the extension",
         false,
     ),
+    (
+        "tiled-bad-base64.tmx",
+        "tiled-bad-base64.tmx:6:20: expected a base64 character, found '!'",
+        true,
+    ),
+    (
+        "tiled-bad-bool.tmx",
+        "tiled-bad-bool.tmx:6:50: property \"collides\": expected a bool value \"true\" or \"false\", found \"yes\"",
+        true,
+    ),
+    (
+        "tiled-bad-csv.tmx",
+        "tiled-bad-csv.tmx:7:1: expected a tile id (an integer 0..2^32), found \"x\"",
+        true,
+    ),
+    (
+        "tiled-bad-gid.tmj",
+        "tiled-bad-gid.tmj:3:15: tile at column 1, row 1: expected a gid of one of the map's tilesets, found 9",
+        true,
+    ),
+    (
+        "tiled-bad-zlib.tmx",
+        "tiled-bad-zlib.tmx:6:4: expected valid zlib data",
+        true,
+    ),
+    (
+        "tiled-isometric.tmx",
+        "tiled-isometric.tmx:2:34: expected orientation \"orthogonal\", found \"isometric\"",
+        true,
+    ),
+    (
+        "tiled-json-syntax.tmj",
+        "tiled-json-syntax.tmj:3:102: expected a member name in quotes, found '}'",
+        true,
+    ),
+    (
+        "tiled-missing-tileset.tmx",
+        "tiled-missing-tileset.tmx:3:32: expected the external file \"no-such-tileset.tsx\" at ",
+        true,
+    ),
+    (
+        "tiled-no-blocking.tmj",
+        "tiled-no-blocking.tmj:1:1: no blocking layer: expected a tile, layer or object with a boolean property collides, collision, solid or blocked set to true, or a tile with collision shapes; name the layers that block with --tiled-layer NAME (the map's layers are \"ground\", \"walls\")",
+        true,
+    ),
+    (
+        "tiled-short-data.tmj",
+        "tiled-short-data.tmj:4:25: expected 4 tile ids (2x2), found 3",
+        true,
+    ),
+    (
+        "tiled-xml-syntax.tmx",
+        "tiled-xml-syntax.tmx:5:2: XML: expected 'layer' tag, not 'lyer'",
+        true,
+    ),
 ];
 
 #[test]

@@ -5,7 +5,6 @@ use super::{MapArgs, Ui, bad_input, progress, write_output};
 use anyhow::Context;
 use mtrc::compile::{Diagnostics, compile_detailed};
 use mtrc::model::{CompileParams, Compiled};
-use mtrc::read::read_map;
 use std::path::PathBuf;
 use std::sync::Mutex;
 use std::time::Instant;
@@ -41,7 +40,7 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
     if args.threads == Some(0) {
         return Err(bad_input(anyhow::anyhow!("--threads must be at least 1")));
     }
-    let map = read_map(&args.map, &opts).map_err(bad_input)?;
+    let map = args.read.read(&args.map)?;
     let params = CompileParams {
         lambda: args.lambda,
         threads: args.threads,

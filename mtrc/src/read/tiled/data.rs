@@ -9,8 +9,9 @@
 use std::io::Read;
 
 /// Decodes standard base64 (RFC 4648 §4, `=` padding optional), ignoring
-/// ASCII whitespace. `Err` names the first offending byte (offset in `text`).
-pub(crate) fn base64(text: &[u8]) -> Result<Vec<u8>, String> {
+/// ASCII whitespace. `Err` gives the offset in `text` of the first
+/// offending byte and a message.
+pub(crate) fn base64(text: &[u8]) -> Result<Vec<u8>, (usize, String)> {
     let mut out = Vec::with_capacity(text.len() / 4 * 3);
     let (mut acc, mut nbits) = (0u32, 0u32);
     let mut pad = 0usize;
@@ -27,14 +28,18 @@ pub(crate) fn base64(text: &[u8]) -> Result<Vec<u8>, String> {
             }
             c if c.is_ascii_whitespace() => continue,
             _ => {
-                return Err(format!(
-                    "byte {i} of the data: {c:?} is not a base64 character"
-                ));
+                let shown = if c.is_ascii_graphic() {
+                    format!("'{}'", c as char)
+                } else {
+                    format!("byte 0x{c:02x}")
+                };
+                return Err((i, format!("expected a base64 character, found {shown}")));
             }
         };
         if pad > 0 {
-            return Err(format!(
-                "byte {i} of the data: base64 continues after '=' padding"
+            return Err((
+                i,
+                "expected the end of the base64 data after '=' padding".into(),
             ));
         }
         acc = (acc << 6) | v as u32;
@@ -46,7 +51,10 @@ pub(crate) fn base64(text: &[u8]) -> Result<Vec<u8>, String> {
         }
     }
     if nbits >= 6 || pad > 2 {
-        return Err("base64 data has a truncated final group".into());
+        return Err((
+            text.len(),
+            "expected a whole base64 group at the end, found a truncated one".into(),
+        ));
     }
     Ok(out)
 }
@@ -69,7 +77,7 @@ pub(crate) fn decompress(
             .read_to_end(&mut out),
         Some("zstd") => match ruzstd::decoding::StreamingDecoder::new(&bytes[..]) {
             Ok(d) => d.take(limit).read_to_end(&mut out),
-            Err(e) => return Err(format!("zstd data is not valid: {e}")),
+            Err(e) => return Err(format!("expected valid zstd data: {e}")),
         },
         Some(other) => {
             return Err(format!(
@@ -78,10 +86,10 @@ pub(crate) fn decompress(
         }
     };
     let name = compression.unwrap_or_default();
-    r.map_err(|e| format!("{name} data is not valid: {e}"))?;
+    r.map_err(|e| format!("expected valid {name} data: {e}"))?;
     if out.len() > max_bytes {
         return Err(format!(
-            "{name} data expands past the {max_bytes} bytes the layer size allows"
+            "expected at most {max_bytes} bytes (the layer size) from the {name} data, found more"
         ));
     }
     Ok(out)
@@ -91,7 +99,7 @@ pub(crate) fn decompress(
 pub(crate) fn le_u32s(bytes: &[u8]) -> Result<Vec<u32>, String> {
     if bytes.len() % 4 != 0 {
         return Err(format!(
-            "decoded data is {} bytes, not a whole number of 4-byte tile ids",
+            "expected a whole number of 4-byte tile ids, found {} bytes",
             bytes.len()
         ));
     }
@@ -145,7 +153,7 @@ mod tests {
             assert_eq!(base64(enc.as_bytes()).unwrap(), plain.as_bytes(), "{enc}");
         }
         assert_eq!(base64(b"  Zm9v\n YmFy \n").unwrap(), b"foobar");
-        assert!(base64(b"Zm9v!").unwrap_err().contains("byte 4"));
+        assert_eq!(base64(b"Zm9v!").unwrap_err().0, 4);
         assert!(base64(b"Zg==Zg").is_err());
         assert!(base64(b"Z").is_err());
     }
@@ -164,7 +172,7 @@ mod tests {
         assert!(
             decompress(z, Some("zlib"), plain.len() - 1)
                 .unwrap_err()
-                .contains("expands past")
+                .contains("expected at most")
         );
         let mut g = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
         g.write_all(&plain).unwrap();

@@ -88,10 +88,15 @@ impl Loader {
         let p = dir.join(src);
         let shown: Rc<str> = p.display().to_string().into();
         if self.open.contains(&p) {
-            return Err(from.err(format!("{src:?} refers back to itself")));
+            return Err(from.err(format!(
+                "expected a file that does not refer back to itself, found {src:?}"
+            )));
         }
-        let bytes = std::fs::read(&p)
-            .map_err(|e| from.err(format!("cannot read {src:?} ({shown}): {e}")))?;
+        let bytes = std::fs::read(&p).map_err(|e| {
+            from.err(format!(
+                "expected the external file {src:?} at {shown}: {e}"
+            ))
+        })?;
         self.hash.write(src.as_bytes());
         self.hash.write(&[0]);
         self.hash.write(&(bytes.len() as u64).to_le_bytes());
@@ -465,7 +470,7 @@ impl Walk<'_> {
                     _ => {
                         let t = tileset_of(&self.m.tilesets, gid).ok_or_else(|| {
                             ch.loc.err(format!(
-                                "tile at column {c}, row {r}: gid {} is in none of the map's tilesets",
+                                "tile at column {c}, row {r}: expected a gid of one of the map's tilesets, found {}",
                                 gid & !GID_FLAGS
                             ))
                         })?;
@@ -593,7 +598,7 @@ fn build(name: &str, m: &TiledMap, named: &[String], cs: f64) -> Result<Grid, Re
     };
     if let Some(missing) = named.iter().find(|n| !names.contains(n)) {
         return Err(m.loc.err(format!(
-            "--tiled-layer {missing:?}: no layer of that name; the map's layers are {}",
+            "--tiled-layer {missing:?}: no layer of that name; expected one of the map's layers {}",
             quoted()
         )));
     }
@@ -616,7 +621,7 @@ fn build(name: &str, m: &TiledMap, named: &[String], cs: f64) -> Result<Grid, Re
     })?;
     if count == 0 && named.is_empty() {
         return Err(m.loc.err(format!(
-            "no blocking layer: no tile, layer or object has a boolean property collides, collision, solid or blocked set to true, and no tile has collision shapes; name the layers that block with --tiled-layer NAME (the map's layers are {})",
+            "no blocking layer: expected a tile, layer or object with a boolean property collides, collision, solid or blocked set to true, or a tile with collision shapes; name the layers that block with --tiled-layer NAME (the map's layers are {})",
             quoted()
         )));
     }

@@ -406,7 +406,7 @@ fn chunk(
             v
         }
         (J::Str(s), Some("base64")) => {
-            let raw = data::base64(s.as_bytes()).map_err(|m| x.loc(data).err(m))?;
+            let raw = data::base64(s.as_bytes()).map_err(|(_, m)| x.loc(data).err(m))?;
             let raw =
                 data::decompress(raw, comp, cells as usize * 4).map_err(|m| x.loc(data).err(m))?;
             data::le_u32s(&raw).map_err(|m| x.loc(data).err(m))?

@@ -85,7 +85,9 @@ fn document<'a>(file: &str, bytes: &'a [u8]) -> Result<roxmltree::Document<'a>, 
     })?;
     roxmltree::Document::parse(text).map_err(|e| {
         let p = e.pos();
-        ReadError::at(file, p.row, p.col, format!("XML: {e}"))
+        let msg = e.to_string();
+        let msg = msg.rsplit_once(" at ").map_or(msg.as_str(), |(m, _)| m);
+        ReadError::at(file, p.row, p.col, format!("XML: {msg}"))
     })
 }
 
@@ -338,7 +340,9 @@ fn chunk(
     // The text of the element (and where it starts, for CSV positions).
     let text_node = n.children().find(|c| c.is_text());
     let text = text_node.and_then(|t| t.text()).unwrap_or("");
-    let text_pos = text_node.map_or(n.range().start, |t| t.range().start);
+    let lead = text.len() - text.trim_start().len();
+    let text_pos = text_node.map_or(n.range().start, |t| t.range().start + lead);
+    let text = text.trim_start();
     let gids = match enc {
         None => {
             if comp.is_some() {
@@ -359,7 +363,8 @@ fn chunk(
         }
         Some("csv") => data::csv(text).map_err(|(off, msg)| x.loc(text_pos + off).err(msg))?,
         Some("base64") => {
-            let raw = data::base64(text.as_bytes()).map_err(|m| x.loc(text_pos).err(m))?;
+            let raw =
+                data::base64(text.as_bytes()).map_err(|(off, m)| x.loc(text_pos + off).err(m))?;
             let raw = data::decompress(raw, comp, cells as usize * 4)
                 .map_err(|m| x.loc(text_pos).err(m))?;
             data::le_u32s(&raw).map_err(|m| x.loc(text_pos).err(m))?
