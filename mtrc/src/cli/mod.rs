@@ -34,7 +34,8 @@ Examples:
   mtrc render bars.mtr --layer mtr --mtr 3 -o mtr3.svg
 
 Map formats: Moving AI .map, PNG, PGM/PPM/PBM, GeoJSON, Polyanya and acd2d
-.poly, Polyanya .mesh, earcut .json, Wavefront .obj (see `mtrc render --help`).
+.poly, Polyanya .mesh, earcut .json, Wavefront .obj, Tiled .tmx/.tmj (see
+`mtrc render --help`).
 Exit status: 0 success, 2 bad input or usage, 1 internal failure."
 )]
 pub struct Cli {

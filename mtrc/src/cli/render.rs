@@ -22,7 +22,7 @@ Examples:
   mtrc render rss.mtr --layer overview -o rss-overview.png
   mtrc render rss.mtr --layer mtr --mtr 4 -o rss-mtr4.svg")]
 pub struct Args {
-    /// A map file (.map .png .pgm .ppm .pbm .geojson .json .poly .obj .mesh) or a compiled .mtr file.
+    /// A map file (.map .png .pgm .ppm .pbm .geojson .json .poly .obj .mesh .tmx .tmj) or a compiled .mtr file.
     pub input: PathBuf,
     /// Output picture; .png or .svg.
     #[arg(short, long, value_name = "OUT")]
