@@ -7,7 +7,8 @@
 //! So world `x` grows with the column and world `y` grows with the row.
 //! For Moving AI and bitmap files, row 0 is the first text row / top image
 //! row, so world `y` points *down* the picture; for polygon maps `y` is the
-//! file's own `y`. Pictures are always drawn with row 0 at the top.
+//! file's own `y`. Pictures draw grid maps with row 0 at the top and polygon
+//! maps with `y` up (see [`crate::render`]).
 
 /// A 2-D point or vector in world units.
 pub type Point = [f64; 2];

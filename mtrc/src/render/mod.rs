@@ -3,8 +3,10 @@
 //! In: a [`Scene`] (the grid, optional exact polygons, optional medial-axis
 //! graph and MTRs) and [`RenderOptions`] (which [`Layer`], which MTR). Out:
 //! a [`canvas::Canvas`], written by its SVG or PNG backend. Every picture
-//! has a title line, the map with row 0 at the top (world `y` down, as in
-//! [`crate::map`]), a scale bar in world units and a legend that names every
+//! has a title line, the map — grid maps (Moving AI, bitmaps, Tiled) with
+//! row 0 at the top (world `y` down, as the files and their editors show
+//! them), polygon maps (GeoJSON, `.poly`, earcut) with `y` up, as GIS tools
+//! draw them; the subtitle says which — a scale bar in world units and a legend that names every
 //! colour used. Layers:
 //!
 //! * `map`: free cells white, blocked cells dark; polygon outlines (blue) for
@@ -169,14 +171,24 @@ struct Frame {
     ppc: f64,
     origin: [f64; 2],
     cs: f64,
+    /// Rows of the grid. [Unit: cells]
+    rows: f64,
+    /// Draw world `y` up (row 0 at the bottom).
+    y_up: bool,
 }
 
 impl Frame {
     fn px(&self, p: [f64; 2]) -> [f64; 2] {
+        let r = (p[1] - self.origin[1]) / self.cs;
+        let r = if self.y_up { self.rows - r } else { r };
         [
             self.mx + (p[0] - self.origin[0]) / self.cs * self.ppc,
-            self.my + (p[1] - self.origin[1]) / self.cs * self.ppc,
+            self.my + r * self.ppc,
         ]
+    }
+    /// Picture `y` of the grid line at row boundary `r`. [Unit: px]
+    fn row_y(&self, r: f64) -> f64 {
+        self.my + if self.y_up { self.rows - r } else { r } * self.ppc
     }
 }
 
@@ -234,6 +246,8 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
         ppc,
         origin: g.origin,
         cs: g.cell_size,
+        rows: g.height as f64,
+        y_up: scene.polygons.is_some(),
     };
 
     // Cells.
@@ -353,6 +367,12 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
         ));
     }
 
+    subtitle.push_str(if f.y_up {
+        "; y points up (row 0 at the bottom, as GIS tools draw it)"
+    } else {
+        "; y points down (row 0 at the top)"
+    });
+
     // Legend layout (flowing rows), computed before the canvas size.
     let mut width = (left + map_w + MARGIN).max(600.0);
     let title = format!("{} - {}", scene.name, layer.name());
@@ -389,6 +409,14 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
 
     cv.text(MARGIN, 10.0, 2, INK, title);
     cv.text(MARGIN, 30.0, 1, Rgba::rgb(80, 80, 90), subtitle);
+    if f.y_up {
+        pixels = pixels
+            .chunks(g.width as usize)
+            .rev()
+            .flatten()
+            .copied()
+            .collect();
+    }
     cv.push(Shape::Image {
         x: f.mx,
         y: f.my,
@@ -430,7 +458,8 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
         let mut r = 0.0;
         while r < g.height as f64 {
             let s = format!("{}", r as u64);
-            cv.text(f.mx - 6.0 - text_width(&s, 1), f.my + r * ppc, 1, INK, s);
+            let y = if f.y_up { f.row_y(r + 1.0) } else { f.row_y(r) };
+            cv.text(f.mx - 6.0 - text_width(&s, 1), y, 1, INK, s);
             r += step;
         }
     }

@@ -82,11 +82,19 @@ fn decode(png: &[u8]) -> (u32, u32, Vec<u8>) {
 }
 
 /// Colour of the picture pixel at the centre of cell (c, r).
+/// The picture colour at the centre of cell `(c, r)` of a polygon map's
+/// picture (drawn y up: row 0 at the bottom).
 fn cell_pixel(png: &[u8], g: &Grid, opts: &RenderOptions, c: u32, r: u32) -> [u8; 3] {
+    cell_pixel_rows(png, g, opts, c, g.height - 1 - r)
+}
+
+/// The picture colour at the centre of cell column `c`, picture row `pr`
+/// (0 = top).
+fn cell_pixel_rows(png: &[u8], g: &Grid, opts: &RenderOptions, c: u32, pr: u32) -> [u8; 3] {
     let (w, _, px) = decode(png);
     let ppc = (opts.max_px as f64 / g.width.max(g.height) as f64).min(32.0);
     let x = (MARGIN + (c as f64 + 0.5) * ppc) as usize;
-    let y = (48.0 + (r as f64 + 0.5) * ppc) as usize;
+    let y = (48.0 + (pr as f64 + 0.5) * ppc) as usize;
     let i = (y * w as usize + x) * 4;
     [px[i], px[i + 1], px[i + 2]]
 }
@@ -148,6 +156,26 @@ fn colours_are_where_the_model_puts_them() {
     // Blocked cell (4, 2) away from the outline's stroke.
     let p = cell_pixel(&png, &g, &o, 4, 2);
     assert!(p[0] < 80 && p[2] < 90, "{p:?}");
+    // The same grid without polygons (a grid map) is drawn y down: row 2
+    // is picture row 2, and the flipped position is free.
+    let grid_only = Scene {
+        polygons: None,
+        ..scene
+    };
+    let png_down = render(&grid_only, &o).unwrap().to_png();
+    let p = cell_pixel_rows(&png_down, &g, &o, 4, 2);
+    assert!(p[0] < 80 && p[2] < 90, "{p:?}");
+    // Every cell: the y-down picture's row r is the y-up picture's row H-1-r,
+    // and its colour is the cell's state.
+    for r in 0..g.height {
+        for c in 0..g.width {
+            let down = cell_pixel_rows(&png_down, &g, &o, c, r);
+            let blocked = down[0] < 80 && down[2] < 90;
+            assert_eq!(blocked, g.is_blocked(c as i64, r as i64), "({c}, {r})");
+            let up = cell_pixel(&png, &g, &o, c, r);
+            assert_eq!(up[0] < 80 && up[2] < 90, blocked, "({c}, {r}) flipped");
+        }
+    }
     // MTR layer: cell (3, 0) of MTR 0 has s = 0.3, t = 0.4. The path runs
     // along y = 1 (a row boundary), so row 0's centres are clear of it.
     let o = RenderOptions {
