@@ -13,6 +13,9 @@ pub enum Check {
     Magic,
     /// The format version is not one this reader knows.
     Version,
+    /// Format version 1: a file from before the compile parameters were
+    /// stored. Readers refuse it; recompiling the map gives version 2.
+    OldVersion,
     /// The endianness check field is wrong (a big-endian writer?).
     Endianness,
     /// The stored file length differs from the input length.
@@ -42,6 +45,12 @@ pub enum Check {
     Consistency,
     /// The name is not UTF-8.
     Utf8,
+    /// A valid value that is not the one canonical encoding (FORMAT.md §1):
+    /// a negative zero, an offset index other than the smallest.
+    NonCanonical,
+    /// A compile parameter is out of range, or the parameter hash does not
+    /// match the parameters.
+    Params,
 }
 
 impl Check {
@@ -51,6 +60,9 @@ impl Check {
             Check::Truncated => "input truncated",
             Check::Magic => "not a .mtr file (bad magic)",
             Check::Version => "unsupported format version",
+            Check::OldVersion => {
+                "format version 1 (written before compile parameters were stored; recompile the map with this mtrc)"
+            }
             Check::Endianness => "wrong endianness marker",
             Check::FileLength => "file length field differs from input length",
             Check::Checksum => "checksum mismatch",
@@ -65,6 +77,8 @@ impl Check {
             Check::PathLength => "path lengths inconsistent",
             Check::Consistency => "inconsistent data",
             Check::Utf8 => "invalid UTF-8",
+            Check::NonCanonical => "not the canonical encoding",
+            Check::Params => "invalid compile parameters",
         }
     }
 }

@@ -1,4 +1,4 @@
-//! Layout constants and on-disk structs of the `.mtr` format, version 1.
+//! Layout constants and on-disk structs of the `.mtr` format, version 2.
 //!
 //! Every multi-byte field is little-endian and every struct has alignment 1
 //! (zerocopy's `little_endian` types), so a file can be read in place from
@@ -13,7 +13,7 @@ use zerocopy::{FromBytes, Immutable, IntoBytes, KnownLayout, Unaligned};
 /// on DOS-style consoles, catches text-mode transfers like PNG's signature).
 pub const MAGIC: [u8; 8] = *b"MTRFILE\x1a";
 /// Format version this crate reads and writes.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 /// Endianness check: written little-endian, so the bytes are `04 03 02 01`.
 /// A reader that sees `01 02 03 04` has a big-endian writer's file.
 pub const ENDIAN_CHECK: u32 = 0x0102_0304;
@@ -60,8 +60,10 @@ pub mod kind {
     pub const OVERLAPS: u32 = 9;
     /// The map name, UTF-8.
     pub const NAME: u32 = 10;
+    /// The compile parameters (fixed length [`super::PARAMS_LEN`]).
+    pub const PARAMS: u32 = 11;
     /// Number of section kinds; every file has each exactly once.
-    pub const COUNT: u32 = 10;
+    pub const COUNT: u32 = 11;
     /// A short name for messages.
     pub const fn name(kind: u32) -> &'static str {
         match kind {
@@ -75,6 +77,7 @@ pub mod kind {
             CUM_LENGTHS => "cumulative lengths",
             OVERLAPS => "overlaps",
             NAME => "name",
+            PARAMS => "compile parameters",
             _ => "unknown",
         }
     }
@@ -157,6 +160,34 @@ pub struct MtrRecord {
     pub overlap_start: U32,
     /// Number of MTRs sharing a cell with this one.
     pub overlap_count: U32,
+}
+
+/// Length of the compile-parameters section: `f64 lambda`, `f64
+/// cell_size`. [Unit: bytes]
+pub const PARAMS_LEN: usize = 16;
+
+/// The 64-bit FNV-1a hash (offset basis `0xcbf29ce484222325`, prime
+/// `0x100000001b3`) of `bytes`. The header's `params_hash` is this hash of
+/// the compile-parameters section.
+pub const fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut i = 0;
+    while i < bytes.len() {
+        #[allow(clippy::indexing_slicing)]
+        let b = bytes[i];
+        h = (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
+        #[allow(clippy::arithmetic_side_effects)]
+        {
+            i += 1;
+        }
+    }
+    h
+}
+
+/// `true` for the IEEE-754 negative zero, which canonical files never hold
+/// (FORMAT.md §1): a writer stores `+0.0` instead.
+pub const fn is_negative_zero(x: f32) -> bool {
+    x.to_bits() == 0x8000_0000
 }
 
 /// Entry tag (bits 7..6 of an entry's first byte): the interval is `[0, 1]`;

@@ -104,6 +104,8 @@ pub struct MtrFile<'a> {
     cum: &'a [F32],
     overlaps: &'a [U32],
     name: &'a str,
+    lambda: f64,
+    params_cs: f64,
     sections: [(u32, u32); kind::COUNT as usize],
 }
 
@@ -183,6 +185,9 @@ impl<'a> MtrFile<'a> {
         if h.magic != MAGIC {
             return err(Check::Magic, "header.magic", 0);
         }
+        if h.version.get() == 1 {
+            return err(Check::OldVersion, "header.version", 8);
+        }
         if h.version.get() != VERSION {
             return err(Check::Version, "header.version", 8);
         }
@@ -227,6 +232,12 @@ impl<'a> MtrFile<'a> {
         }
         if !origin[1].is_finite() {
             return err(Check::Float, "header.origin_y", 64);
+        }
+        if is_negative_zero(origin[0]) {
+            return err(Check::NonCanonical, "header.origin_x (-0.0)", 60);
+        }
+        if is_negative_zero(origin[1]) {
+            return err(Check::NonCanonical, "header.origin_y (-0.0)", 64);
         }
         // Geometry resolution: cells must be well above f32 resolution at
         // the grid's coordinates, so that cell centres and point → cell
@@ -308,7 +319,8 @@ impl<'a> MtrFile<'a> {
                 kind::VERTICES => mul(us(vertex_count), 8, "vertices", at)?,
                 kind::CUM_LENGTHS => mul(us(vertex_count), 4, "cumulative lengths", at)?,
                 kind::OVERLAPS => mul(us(overlap_count), 4, "overlaps", at)?,
-                _ => len, // NAME: any length (kind is 1..=9 here)
+                kind::PARAMS => PARAMS_LEN,
+                _ => len, // NAME: any length (kind is 1..=11 here)
             };
             if len != want {
                 return err(Check::SectionLength, kind::name(k), at + 8);
@@ -351,8 +363,42 @@ impl<'a> MtrFile<'a> {
             Ok(s) => s,
             Err(_) => return err(Check::Utf8, "name", us(sections.get(9).map_or(0, |s| s.0))),
         };
+        // Compile parameters (§5.11).
+        let params = sec(kind::PARAMS);
+        let params_at = us(sections.get(10).map_or(0, |s| s.0));
+        let pf = |i: usize| -> f64 {
+            let mut b = [0u8; 8];
+            if let Some(src) = params.get(i..i.saturating_add(8)) {
+                b.copy_from_slice(src);
+            }
+            f64::from_le_bytes(b)
+        };
+        let (lambda, params_cs) = (pf(0), pf(8));
+        if !(lambda.is_finite() && lambda > 0.0) {
+            return err(Check::Params, "params.lambda", params_at);
+        }
+        if !(params_cs.is_finite() && params_cs > 0.0) {
+            return err(Check::Params, "params.cell_size", params_at + 8);
+        }
+        #[allow(clippy::cast_possible_truncation)]
+        if (params_cs as f32).to_bits() != cell_size.to_bits() {
+            return err(
+                Check::Params,
+                "params.cell_size (f32 rounding != header.cell_size)",
+                params_at + 8,
+            );
+        }
+        if fnv1a64(params) != h.params_hash.get() {
+            return err(
+                Check::Params,
+                "header.params_hash != FNV-1a of the parameters",
+                40,
+            );
+        }
         let f = MtrFile {
             bytes,
+            lambda,
+            params_cs,
             width,
             height,
             cells,
@@ -381,7 +427,9 @@ impl<'a> MtrFile<'a> {
         };
         f.validate_occupancy()?;
         f.validate_cells()?;
+        f.validate_index_is_smallest()?;
         f.validate_mtrs()?;
+        f.validate_shared_cells_listed()?;
         Ok(f)
     }
 
@@ -586,6 +634,95 @@ impl<'a> MtrFile<'a> {
     // cannot overflow; it is allowed here rather than spelled with
     // checked_* at every error-offset computation.
     #[allow(clippy::arithmetic_side_effects)]
+    fn validate_index_is_smallest(&self) -> R<()> {
+        // §5.4: (B, dw) must be the writer's choice, the smallest index
+        // among B = 2^3 .. 2^7 and u8 / u16 deltas (ties: smaller B, then
+        // u8). The byte offset of each free cell's stream does not depend on
+        // the index, so the largest in-block delta for every B comes from
+        // one pass over the offsets.
+        let nf = self.free_count;
+        let mut max_delta = [0u32; 5];
+        let mut first = [0u32; 5];
+        for k in 0..nf {
+            let (start, _) = self.rank_range(k);
+            for (i, shift) in (3u32..=7).enumerate() {
+                if let (Some(f), Some(m)) = (first.get_mut(i), max_delta.get_mut(i)) {
+                    if k & ((1u32 << shift) - 1) == 0 {
+                        *f = start;
+                    }
+                    *m = (*m).max(start.saturating_sub(*f));
+                }
+            }
+        }
+        let mut best: Option<(u64, u32, bool)> = None;
+        for (i, shift) in (3u32..=7).enumerate() {
+            let nblocks = u64::from(nf).div_ceil(1u64 << shift);
+            for wide in [false, true] {
+                let limit = if wide { u32::from(u16::MAX) } else { u32::from(u8::MAX) };
+                if max_delta.get(i).copied().unwrap_or(u32::MAX) > limit {
+                    continue;
+                }
+                let size = (nblocks + 1) * 4 + u64::from(nf) * if wide { 2 } else { 1 };
+                if best.is_none_or(|(s, _, _)| size < s) {
+                    best = Some((size, shift, wide));
+                }
+            }
+        }
+        let wide = self.flags & FLAG_WIDE_DELTAS != 0;
+        match best {
+            Some((_, shift, w)) if shift == self.block_shift && w == wide => Ok(()),
+            Some((_, shift, _)) if shift != self.block_shift => err(
+                Check::NonCanonical,
+                "header.block_shift (not the smallest index)",
+                84,
+            ),
+            _ => err(
+                Check::NonCanonical,
+                "header.flags WIDE_DELTAS (not the smallest index)",
+                24,
+            ),
+        }
+    }
+
+    // Arithmetic on offsets bounded by the file length (see above).
+    #[allow(clippy::arithmetic_side_effects)]
+    fn validate_shared_cells_listed(&self) -> R<()> {
+        // §5.9: two MTRs in one cell's stream are in each other's overlap
+        // lists (symmetry is already checked, so a < b suffices).
+        let entries_at = self.sec_off(kind::ENTRIES);
+        for k in 0..self.free_count {
+            let (start, end) = self.rank_range(k);
+            let mut rest = self.entries.get(us(start)..us(end)).unwrap_or(&[]);
+            let mut at = entries_at + us(start);
+            let mut prev = None;
+            while let Ok((a, used)) = decode_entry(rest, prev) {
+                rest = rest.get(used..).unwrap_or(&[]);
+                let list = self.overlap_list(self.mtr(a.mtr).unwrap_or(EMPTY_RECORD));
+                let later = CellEntries {
+                    rest,
+                    prev: Some(a.mtr),
+                };
+                for b in later {
+                    if list.binary_search_by(|x| x.get().cmp(&b.mtr)).is_err() {
+                        return err(
+                            Check::Consistency,
+                            "overlaps (two MTRs share a cell but are not listed)",
+                            at,
+                        );
+                    }
+                }
+                at += used;
+                prev = Some(a.mtr);
+            }
+        }
+        Ok(())
+    }
+
+    // Arithmetic here is on offsets and counts that the section-length
+    // checks have already bounded by `bytes.len()` (≤ isize::MAX), so it
+    // cannot overflow; it is allowed here rather than spelled with
+    // checked_* at every error-offset computation.
+    #[allow(clippy::arithmetic_side_effects)]
     fn validate_mtrs(&self) -> R<()> {
         let mtrs_at = self.sec_off(kind::MTRS);
         let vert_at = self.sec_off(kind::VERTICES);
@@ -616,6 +753,9 @@ impl<'a> MtrFile<'a> {
             if !(r.length.is_finite() && r.length >= 0.0) {
                 return err(Check::Float, "mtr.length", at);
             }
+            if is_negative_zero(r.length) {
+                return err(Check::NonCanonical, "mtr.length (-0.0)", at);
+            }
             // Path.
             let tol = f64::from(r.length) + 1.0;
             let mut prev: Option<([f32; 2], f32)> = None;
@@ -627,6 +767,16 @@ impl<'a> MtrFile<'a> {
                 }
                 if !c.is_finite() {
                     return err(Check::Float, "cumulative length", cum_at + us(v) * 4);
+                }
+                if is_negative_zero(p[0]) || is_negative_zero(p[1]) {
+                    return err(Check::NonCanonical, "vertex (-0.0)", vert_at + us(v) * 8);
+                }
+                if is_negative_zero(c) {
+                    return err(
+                        Check::NonCanonical,
+                        "cumulative length (-0.0)",
+                        cum_at + us(v) * 4,
+                    );
                 }
                 match prev {
                     None => {
@@ -768,6 +918,16 @@ impl<'a> MtrFile<'a> {
     pub fn params_hash(&self) -> u64 {
         self.params_hash
     }
+    /// The medial-axis pruning parameter λ the file was compiled with
+    /// (§5.11). [Unit: world units]
+    pub fn lambda(&self) -> f64 {
+        self.lambda
+    }
+    /// The cell size the map was read with, exactly (the header holds its
+    /// `f32` rounding). [Unit: world units]
+    pub fn params_cell_size(&self) -> f64 {
+        self.params_cs
+    }
     /// Number of free cells.
     pub fn free_count(&self) -> u32 {
         self.free_count
@@ -835,6 +995,12 @@ impl<'a> MtrFile<'a> {
         let Some(k) = self.free_rank(cell) else {
             return (0, 0);
         };
+        self.rank_range(k)
+    }
+
+    /// Byte range of the entry stream of the free cell of rank `k`.
+    #[inline]
+    fn rank_range(&self, k: u32) -> (u32, u32) {
         let bi = us(k >> self.block_shift);
         let base = self.blocks.get(bi).map_or(0, |v| v.get());
         let start = base.saturating_add(self.delta(us(k)));

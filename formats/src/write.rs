@@ -36,8 +36,10 @@ pub struct FileInput<'a> {
     pub name: &'a str,
     /// Hash of the source map.
     pub source_hash: u64,
-    /// Hash of the compiler parameters.
-    pub params_hash: u64,
+    /// The medial-axis pruning parameter the map was compiled with, > 0;
+    /// stored in the compile-parameters section, whose FNV-1a hash is the
+    /// header's `params_hash`. [Unit: world units]
+    pub lambda: f64,
     /// Columns. [Unit: cells]
     pub width: u32,
     /// Rows. [Unit: cells]
@@ -83,6 +85,8 @@ pub enum WriteError {
     /// The assembled file failed validation (values the format cannot hold,
     /// e.g. non-finite floats or inconsistent cumulative lengths).
     Invalid(LoadError),
+    /// λ is not a positive finite number.
+    Params,
 }
 
 impl fmt::Display for WriteError {
@@ -102,6 +106,7 @@ impl fmt::Display for WriteError {
             }
             WriteError::Overlap { a, b } => write!(f, "bad overlap pair ({a}, {b})"),
             WriteError::Invalid(e) => write!(f, "written file does not validate: {e}"),
+            WriteError::Params => write!(f, "lambda must be a positive finite number"),
         }
     }
 }
@@ -139,6 +144,11 @@ fn encode_entry(out: &mut Vec<u8>, prev: Option<u32>, id: u32, s: u16, t: u16) {
     if tag == TAG_TO_T || tag == TAG_BOTH {
         out.extend_from_slice(&t.to_le_bytes());
     }
+}
+
+/// `x` as `f32`, with a negative zero stored as `+0.0` (canonical form).
+fn f32_canonical(x: f64) -> f32 {
+    (x as f32) + 0.0
 }
 
 fn u32_of(x: usize) -> Result<u32, WriteError> {
@@ -294,12 +304,12 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
         let oc = u32_of(lists[id].len())?;
         let mut last = 0f32;
         for (i, (p, c)) in mtr.path.iter().zip(mtr.cum_length).enumerate() {
-            verts.extend_from_slice(&(p[0] as f32).to_le_bytes());
-            verts.extend_from_slice(&(p[1] as f32).to_le_bytes());
+            verts.extend_from_slice(&f32_canonical(p[0]).to_le_bytes());
+            verts.extend_from_slice(&f32_canonical(p[1]).to_le_bytes());
             // The first cumulative length is 0 by definition; later ones
             // never decrease (f32 rounding of a non-decreasing f64 sequence
             // is non-decreasing).
-            let cf = if i == 0 { 0.0 } else { *c as f32 };
+            let cf = if i == 0 { 0.0 } else { f32_canonical(*c) };
             cums.extend_from_slice(&cf.to_le_bytes());
             last = cf;
         }
@@ -327,6 +337,14 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
         }
     }
 
+    // Compile parameters (FORMAT.md §5.11).
+    if !(input.lambda.is_finite() && input.lambda > 0.0) {
+        return Err(WriteError::Params);
+    }
+    let mut params = Vec::with_capacity(PARAMS_LEN);
+    params.extend_from_slice(&input.lambda.to_le_bytes());
+    params.extend_from_slice(&input.cell_size.to_le_bytes());
+
     // Free rank per 64-cell word.
     let mut ranks: Vec<u8> = Vec::with_capacity(n.div_ceil(64) * 4);
     let mut acc = 0u32;
@@ -348,6 +366,7 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
         &cums,
         &ovs,
         input.name.as_bytes(),
+        &params,
     ];
     let mut out = vec![0u8; HEADER_LEN + SECTION_ENTRY_LEN * sections.len()];
     let mut table = Vec::with_capacity(sections.len());
@@ -376,12 +395,12 @@ pub fn write(input: &FileInput<'_>) -> Result<Vec<u8>, WriteError> {
         hd.extend_from_slice(&v.to_le_bytes());
     }
     hd.extend_from_slice(&input.source_hash.to_le_bytes());
-    hd.extend_from_slice(&input.params_hash.to_le_bytes());
+    hd.extend_from_slice(&fnv1a64(&params).to_le_bytes());
     hd.extend_from_slice(&w.to_le_bytes());
     hd.extend_from_slice(&h.to_le_bytes());
     hd.extend_from_slice(&(input.cell_size as f32).to_le_bytes());
-    hd.extend_from_slice(&(input.origin[0] as f32).to_le_bytes());
-    hd.extend_from_slice(&(input.origin[1] as f32).to_le_bytes());
+    hd.extend_from_slice(&f32_canonical(input.origin[0]).to_le_bytes());
+    hd.extend_from_slice(&f32_canonical(input.origin[1]).to_le_bytes());
     for v in [
         mtr_count,
         entry_count,

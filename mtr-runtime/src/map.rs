@@ -115,6 +115,16 @@ impl<'a> MtrMap<'a> {
     pub fn params_hash(&self) -> u64 {
         self.file.params_hash()
     }
+    /// The medial-axis pruning parameter λ the file was compiled with.
+    /// [Unit: world units]
+    pub fn lambda(&self) -> f64 {
+        self.file.lambda()
+    }
+    /// The cell size the map was read with, as the compiler had it (`f64`;
+    /// [`Self::cell_size`] is its `f32` rounding). [Unit: world units]
+    pub fn params_cell_size(&self) -> f64 {
+        self.file.params_cell_size()
+    }
     /// The map name stored in the file.
     pub fn name(&self) -> &'a str {
         self.file.name()

@@ -23,7 +23,7 @@ fn grid_file(w: u32, h: u32, blocked: &[bool]) -> Vec<u8> {
     write(&FileInput {
         name: "t",
         source_hash: 0,
-        params_hash: 0,
+        lambda: 1.0,
         width: w,
         height: h,
         cell_size: 1.0,

@@ -54,7 +54,7 @@ fn file(paths: &[Vec<[f64; 2]>]) -> Vec<u8> {
     write(&FileInput {
         name: "lookups",
         source_hash: 7,
-        params_hash: 9,
+        lambda: 1.5,
         width: 10,
         height: 8,
         cell_size: 0.5,
@@ -145,9 +145,11 @@ fn cells_entries_overlaps() {
         (m.width(), m.height(), m.cell_size(), m.origin()),
         (10, 8, 0.5, [-1.0, 2.0])
     );
+    // params_hash = FNV-1a 64 of λ = 1.5 and cell size 0.5 as f64 LE
+    // (FORMAT.md §5.11), computed outside Rust: 0x5841e68f9112a5ad.
     assert_eq!(
         (m.source_hash(), m.params_hash(), m.name()),
-        (7, 9, "lookups")
+        (7, 0x5841_e68f_9112_a5ad, "lookups")
     );
     for cell in 0..80 {
         let c = m.cell_center(cell);
@@ -223,7 +225,7 @@ fn entries_of_every_cell_on_random_occupancy() {
         let bytes = write(&FileInput {
             name: "rank",
             source_hash: 0,
-            params_hash: 0,
+            lambda: 1.0,
             width: w,
             height: h,
             cell_size: 1.0,

@@ -41,14 +41,19 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
     h
 }
 
-/// The hash of the compiler parameters stored in the header: FNV-1a 64 of
-/// the `Debug` text of `params` with `threads` set to `None` (the thread
-/// count never changes the output). Any parameter added later is included
-/// automatically.
-pub fn params_hash(params: &CompileParams) -> u64 {
-    let mut p = params.clone();
-    p.threads = None;
-    fnv1a64(format!("{p:?}").as_bytes())
+/// The compile-parameters section of a `.mtr` file (FORMAT.md §5.11): λ
+/// and the cell size, each `f64` little-endian. The thread count is not in
+/// it: it never changes the output.
+pub fn params_bytes(params: &CompileParams, cell_size: f64) -> [u8; 16] {
+    let mut b = [0u8; 16];
+    b[..8].copy_from_slice(&params.lambda.to_le_bytes());
+    b[8..].copy_from_slice(&cell_size.to_le_bytes());
+    b
+}
+
+/// The header's parameter hash: FNV-1a 64 of [`params_bytes`].
+pub fn params_hash(params: &CompileParams, cell_size: f64) -> u64 {
+    fnv1a64(&params_bytes(params, cell_size))
 }
 
 /// Encodes `c` as `.mtr` bytes.
@@ -77,7 +82,7 @@ pub fn try_to_bytes(c: &Compiled) -> Result<Vec<u8>, MtrFileError> {
     let input = FileInput {
         name: &c.name,
         source_hash: c.source_hash,
-        params_hash: params_hash(&c.params),
+        lambda: c.params.lambda,
         width: c.grid.width,
         height: c.grid.height,
         cell_size: c.grid.cell_size,
@@ -103,7 +108,7 @@ pub fn to_bytes(c: &Compiled) -> Vec<u8> {
 
 /// Rebuilds a [`Compiled`] from `.mtr` bytes (validated first).
 ///
-/// The graph is empty, `params` is the default (only its hash is stored),
+/// The graph is empty, `params` holds the stored λ (threads `None`),
 /// and the statistics hold the counts the file implies (cells, free cells,
 /// MTRs, covered cells, entries), no timings.
 ///
@@ -171,7 +176,10 @@ pub fn decode(bytes: &[u8]) -> Result<Compiled, MtrFileError> {
         mtrs,
         overlaps,
         stats,
-        params: CompileParams::default(),
+        params: CompileParams {
+            lambda: m.lambda(),
+            threads: None,
+        },
         source_hash: m.source_hash(),
     })
 }
@@ -198,7 +206,13 @@ pub fn inspect_text(bytes: &[u8]) -> Result<String, MtrFileError> {
     );
     let _ = writeln!(s, "name: {:?}", m.name());
     let _ = writeln!(s, "source hash: {:016x}", m.source_hash());
-    let _ = writeln!(s, "params hash: {:016x}", m.params_hash());
+    let _ = writeln!(
+        s,
+        "compile parameters: lambda {}, cell size {} (params hash {:016x})",
+        m.lambda(),
+        m.params_cell_size(),
+        m.params_hash()
+    );
     let _ = writeln!(
         s,
         "flags: {:#x}{}",
@@ -293,7 +307,7 @@ pub fn inspect_text(bytes: &[u8]) -> Result<String, MtrFileError> {
     Ok(s)
 }
 
-/// The JSON dump of issue 3 §6:
+/// The JSON dump:
 /// `{"grid": {"width","height","cell_size","origin","rows"}, "mtrs": [{"id","path","length","cells": [[c,r,s,t],...]}]}`
 /// plus extra fields (`name`, `source_hash`, `params_hash`, per-MTR `edge`
 /// and `overlaps`). `rows[r]` has character `c` = `.` (free) or `@`
@@ -341,6 +355,10 @@ pub fn inspect_json(bytes: &[u8]) -> Result<Value, MtrFileError> {
         "name": c.name,
         "source_hash": format!("{:016x}", c.source_hash),
         "params_hash": format!("{:016x}", MtrMap::from_bytes(bytes)?.params_hash()),
+        "params": {
+            "lambda": c.params.lambda,
+            "cell_size": MtrMap::from_bytes(bytes)?.params_cell_size(),
+        },
         "grid": {
             "width": c.grid.width,
             "height": c.grid.height,
@@ -423,6 +441,26 @@ pub fn sample_compiled() -> Compiled {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn compile_parameters_are_stored_and_hashed_as_the_spec_says() {
+        let mut c = sample_compiled();
+        let b = to_bytes(&c);
+        let m = MtrMap::from_bytes(&b).unwrap();
+        // FNV-1a 64 of 1.0 and 1.0 as f64 LE (FORMAT.md §5.11), computed
+        // outside Rust.
+        assert_eq!(m.params_hash(), 0x2be2_cbea_19a8_27c5);
+        assert_eq!((m.lambda(), m.params_cell_size()), (1.0, 1.0));
+        c.params.lambda = 2.5;
+        let b = to_bytes(&c);
+        let d = decode(&b).unwrap();
+        assert_eq!(d.params.lambda, 2.5);
+        let text = inspect_text(&b).unwrap();
+        assert!(text.contains("compile parameters: lambda 2.5, cell size 1 (params hash "), "{text}");
+        let j = inspect_json(&b).unwrap();
+        assert_eq!(j["params"]["lambda"], 2.5);
+        assert_eq!(j["params"]["cell_size"], 1.0);
+    }
 
     #[test]
     fn round_trip_sample() {

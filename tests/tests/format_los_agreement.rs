@@ -50,7 +50,7 @@ fn runtime_and_compiler_agree_on_cell_centres() {
         let bytes = mtr_format::write::write(&mtr_format::write::FileInput {
             name: "los",
             source_hash: 0,
-            params_hash: 0,
+            lambda: 1.0,
             width: g.width,
             height: g.height,
             cell_size: g.cell_size,
