@@ -658,7 +658,11 @@ impl<'a> MtrFile<'a> {
         for (i, shift) in (3u32..=7).enumerate() {
             let nblocks = u64::from(nf).div_ceil(1u64 << shift);
             for wide in [false, true] {
-                let limit = if wide { u32::from(u16::MAX) } else { u32::from(u8::MAX) };
+                let limit = if wide {
+                    u32::from(u16::MAX)
+                } else {
+                    u32::from(u8::MAX)
+                };
                 if max_delta.get(i).copied().unwrap_or(u32::MAX) > limit {
                     continue;
                 }

@@ -456,7 +456,10 @@ mod tests {
         let d = decode(&b).unwrap();
         assert_eq!(d.params.lambda, 2.5);
         let text = inspect_text(&b).unwrap();
-        assert!(text.contains("compile parameters: lambda 2.5, cell size 1 (params hash "), "{text}");
+        assert!(
+            text.contains("compile parameters: lambda 2.5, cell size 1 (params hash "),
+            "{text}"
+        );
         let j = inspect_json(&b).unwrap();
         assert_eq!(j["params"]["lambda"], 2.5);
         assert_eq!(j["params"]["cell_size"], 1.0);

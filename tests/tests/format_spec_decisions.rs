@@ -16,12 +16,15 @@ fn fnv(bytes: &[u8]) -> u64 {
 
 /// A 6 × 4 free grid, two MTRs along rows 1 and 2 sharing the cells of
 /// columns 2..=3 (so they overlap), cell size 0.5, origin (-1, 2).
-fn input_parts() -> (
+/// Path, cumulative lengths, cells of MTR 0, cells of MTR 1.
+type Parts = (
     Vec<[f64; 2]>,
     Vec<f64>,
     Vec<(u32, f64, f64)>,
     Vec<(u32, f64, f64)>,
-) {
+);
+
+fn input_parts() -> Parts {
     let path = vec![[-1.0, 2.75], [2.0, 2.75]];
     let cum = vec![0.0, 3.0];
     let a: Vec<(u32, f64, f64)> = (6..12)
@@ -231,7 +234,7 @@ fn reencode(b: &[u8], shift: u32, wide: bool) -> Vec<u8> {
         .collect();
     let mut out = b[..96 + 11 * 12].to_vec();
     for (i, s) in secs.iter().enumerate() {
-        while out.len() % 4 != 0 {
+        while !out.len().is_multiple_of(4) {
             out.push(0);
         }
         let at = 96 + i * 12;
@@ -240,7 +243,7 @@ fn reencode(b: &[u8], shift: u32, wide: bool) -> Vec<u8> {
         put_u32(&mut out, at + 8, s.len() as u32);
         out.extend_from_slice(s);
     }
-    while out.len() % 4 != 0 {
+    while !out.len().is_multiple_of(4) {
         out.push(0);
     }
     let len = out.len() as u32;

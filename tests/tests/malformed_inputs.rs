@@ -350,6 +350,11 @@ const CASES: &[(&str, &str, bool)] = &[
         true,
     ),
     (
+        "tiled-deep-groups.tmx",
+        "tiled-deep-groups.tmx:3:883: expected group layers nested at most 128 deep",
+        true,
+    ),
+    (
         "tiled-isometric.tmx",
         "tiled-isometric.tmx:2:34: expected orientation \"orthogonal\", found \"isometric\"",
         true,

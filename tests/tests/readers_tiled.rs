@@ -203,7 +203,7 @@ fn external_tileset_paths_are_relative_to_the_map() {
         &layers(&["Tile Layer 1"]),
     )
     .unwrap_or_else(|e| panic!("{e}"));
-    assert!(m.grid.len() > 0);
+    assert!(!m.grid.is_empty());
     // Read from another working directory's point of view: the same.
     let again = read_map(
         &dir.join("folder/../folder/tiled_relative_paths.tmx"),
@@ -260,7 +260,7 @@ fn every_real_level_reads_or_says_how_to_choose_a_layer() {
             );
         }
         let m = read_map(&path, &layers(names)).unwrap_or_else(|e| panic!("{f}: {e}"));
-        assert!(m.grid.len() > 0 && m.grid.free_count() > 0, "{f}");
+        assert!(!m.grid.is_empty() && m.grid.free_count() > 0, "{f}");
         assert!(m.grid.free_count() < m.grid.len(), "{f}: something blocks");
     }
     // tiled_object_groups.tmx: its group holds an empty object layer and its

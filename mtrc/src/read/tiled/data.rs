@@ -97,7 +97,7 @@ pub(crate) fn decompress(
 
 /// Little-endian `u32` ids from decoded bytes.
 pub(crate) fn le_u32s(bytes: &[u8]) -> Result<Vec<u32>, String> {
-    if bytes.len() % 4 != 0 {
+    if !bytes.len().is_multiple_of(4) {
         return Err(format!(
             "expected a whole number of 4-byte tile ids, found {} bytes",
             bytes.len()

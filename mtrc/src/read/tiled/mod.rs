@@ -421,8 +421,8 @@ impl Walk<'_> {
         for l in ls {
             let off = [off[0] + l.offset[0], off[1] + l.offset[1]];
             let lblocks = inherited_blocks || blocks(&l.props);
-            let named = inherited_named
-                || matches!(self.mode, Mode::Named(n) if n.iter().any(|x| *x == l.name));
+            let named =
+                inherited_named || matches!(self.mode, Mode::Named(n) if n.contains(&l.name));
             let counts = match self.mode {
                 Mode::Convention => true,
                 Mode::Named(_) => named,
@@ -462,8 +462,8 @@ impl Walk<'_> {
                     continue;
                 }
                 let (c, r) = (
-                    (i as u32 % ch.w) as i64 + ch.x,
-                    (i as u32 / ch.w) as i64 + ch.y,
+                    ((i as u32 % ch.w) as i64).saturating_add(ch.x),
+                    ((i as u32 / ch.w) as i64).saturating_add(ch.y),
                 );
                 let ts = match &last {
                     Some((g, t)) if *g == gid & !GID_FLAGS => t.clone(),
@@ -549,8 +549,8 @@ impl Walk<'_> {
                         let a = self.to_world([ch.x as f64 * tw, ch.y as f64 * th], off);
                         let b = self.to_world(
                             [
-                                (ch.x + ch.w as i64) as f64 * tw,
-                                (ch.y + ch.h as i64) as f64 * th,
+                                ch.x.saturating_add(ch.w as i64) as f64 * tw,
+                                ch.y.saturating_add(ch.h as i64) as f64 * th,
                             ],
                             off,
                         );

@@ -265,6 +265,13 @@ fn layers(
     m: &TiledMap,
     dir: &Path,
 ) -> Result<Vec<Layer>, ReadError> {
+    // Groups nest no deeper than JSON values may (no input exhausts the stack).
+    if parent.ancestors().count() > crate::read::json::MAX_DEPTH {
+        return Err(x.at(parent).err(format!(
+            "expected group layers nested at most {} deep",
+            crate::read::json::MAX_DEPTH
+        )));
+    }
     let mut out = Vec::new();
     for n in parent.children().filter(|c| c.is_element()) {
         let kind = match n.tag_name().name() {
