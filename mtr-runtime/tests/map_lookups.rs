@@ -50,7 +50,12 @@ fn file(paths: &[Vec<[f64; 2]>]) -> Vec<u8> {
         .collect();
     let mut blocked = vec![false; 10 * 8];
     blocked[79] = true;
-    let ov: Vec<(u32, u32)> = (1..paths.len() as u32).map(|j| (0, j)).collect();
+    // Every MTR has cell 30, so every pair overlaps (FORMAT.md §5.9: a
+    // reader refuses MTRs that share a cell without listing each other).
+    let n = paths.len() as u32;
+    let ov: Vec<(u32, u32)> = (0..n)
+        .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+        .collect();
     write(&FileInput {
         name: "lookups",
         source_hash: 7,
@@ -179,7 +184,7 @@ fn cells_entries_overlaps() {
     assert_eq!(m.entries(5).count(), 0);
     assert_eq!(m.entries(1000).count(), 0);
     assert_eq!(m.overlapping(0).collect::<Vec<_>>(), vec![1, 2]);
-    assert_eq!(m.overlapping(2).collect::<Vec<_>>(), vec![0]);
+    assert_eq!(m.overlapping(2).collect::<Vec<_>>(), vec![0, 1]);
     assert_eq!(m.overlapping(7).count(), 0);
 }
 
