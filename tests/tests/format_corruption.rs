@@ -104,8 +104,10 @@ fn errors_name_the_check() {
     b[0] = b'X';
     assert_eq!(MtrMap::from_bytes(&b).unwrap_err().check, Check::Magic);
     let mut b = good.clone();
-    b[8] = 2;
+    b[8] = 3;
     assert_eq!(MtrMap::from_bytes(&b).unwrap_err().check, Check::Version);
+    b[8] = 1;
+    assert_eq!(MtrMap::from_bytes(&b).unwrap_err().check, Check::OldVersion);
     let mut b = good.clone();
     b[12..16].copy_from_slice(&0x0102_0304u32.to_be_bytes());
     let e = MtrMap::from_bytes(&b).unwrap_err();

@@ -8,6 +8,10 @@ use std::path::PathBuf;
 fn patched(data: &[u8]) -> Vec<u8> {
     let mut v = data.to_vec();
     if v.len() >= 96 {
+        // The artifacts were found with format version 1; mark them with the
+        // current version so that the checks they once got past still run
+        // (the header checks of §6 steps 1-2 come before any section).
+        v[8..12].copy_from_slice(&mtr_format::layout::VERSION.to_le_bytes());
         let len = (v.len() as u32).to_le_bytes();
         v[20..24].copy_from_slice(&len);
         let crc = mtr_format::crc32::crc32(&v[20..]);
