@@ -258,6 +258,11 @@ pub fn write_json(bytes: &[u8], out: impl Write, pretty: bool) -> Result<(), Ins
     j.kv_str("name", m.name())?;
     j.kv_str("source_hash", &format!("{:016x}", m.source_hash()))?;
     j.kv_str("params_hash", &format!("{:016x}", m.params_hash()))?;
+    j.key("params")?;
+    j.open(b'{', false)?;
+    j.kv_num("lambda", m.lambda())?;
+    j.kv_num("cell_size", m.params_cell_size())?;
+    j.close(b'}')?;
     j.key("statistics")?;
     j.open(b'{', false)?;
     j.kv_uint("cells", stats.cells)?;

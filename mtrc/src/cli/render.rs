@@ -26,7 +26,7 @@ Examples:
   mtrc render rss.mtr --layer mtr --mtr 4 -o rss-mtr4.svg
   mtrc render maps/bars.geojson --layer overview --lambda 2 -o - --output-format svg > bars.svg")]
 pub struct Args {
-    /// A map file (.map .png .pgm .ppm .pbm .geojson .json .poly .obj .mesh) or a compiled .mtr file.
+    /// A map file (.map .png .pgm .ppm .pbm .geojson .json .poly .obj .mesh .tmx .tmj) or a compiled .mtr file.
     pub input: PathBuf,
     /// Output picture; .png or .svg (`-`: standard output, with --output-format).
     #[arg(short, long, value_name = "OUT")]
