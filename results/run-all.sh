@@ -1,6 +1,6 @@
 #!/bin/bash
 # Reproduces every table and plot under results/ (RESULTS.md says what each is).
-# About 2.5 hours of both cores of the team's 2-core machine (Fig. 8a and
+# About 2.5 hours of both cores of a 2-core machine (Fig. 8a and
 # the IO cameras at the paper protocol are most of it). Visibility numbers depend on the seed only; timings
 # depend on the machine's load.
 set -euo pipefail
