@@ -3,31 +3,13 @@
 //! document), the schema's name, version and statistics, and a map file
 //! named as a map. Oracles: serde_json (an independent parser) reads the
 //! dump; the runtime's loader recounts every statistic.
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+use common::{mtrc_in, root};
+use std::path::PathBuf;
 
 fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("mtrc-inspect-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn mtrc_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mtrc"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    common::scratch("inspect", tag)
 }
 
 /// A grid map of `n` 3×3 rooms in a row, each walled off: at least one MTR per room.

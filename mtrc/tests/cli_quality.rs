@@ -5,27 +5,13 @@
 //! runtime's loader; the smallest cell size is checked by counting the grid
 //! at it and at 1% less; the suggested one is compiled and its grid read
 //! back from the statistics.
+mod common;
+
+use common::mtrc_in;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("mtrc-quality-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn mtrc_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mtrc"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    common::scratch("quality", tag)
 }
 
 fn grid_map(rows: &[&str]) -> String {
