@@ -166,6 +166,16 @@ pub fn looks_like_tiled_json(bytes: &[u8]) -> bool {
         .is_some_and(|v| v.get("type").and_then(|t| t.as_str()) == Some("map"))
 }
 
+/// Sorts a tileset's tiles by id and refuses an id that appears twice
+/// (`at`: the tileset, for the error).
+pub(crate) fn sort_tiles(at: &Loc, tiles: &mut [TileInfo]) -> Result<(), ReadError> {
+    tiles.sort_by_key(|t| t.id);
+    match tiles.windows(2).find(|w| w[0].id == w[1].id) {
+        Some(w) => Err(at.err(format!("tileset: tile id {} appears twice", w[0].id))),
+        None => Ok(()),
+    }
+}
+
 /// Sorts tilesets by firstgid and checks that each has one (≥ 1, distinct)
 /// and a positive tile size.
 pub(crate) fn check_tilesets(at: &Loc, ts: &mut [Rc<Tileset>]) -> Result<(), ReadError> {

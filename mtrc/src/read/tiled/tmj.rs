@@ -229,12 +229,7 @@ fn tileset(x: &Js<'_>, t: &Node) -> Result<Tileset, ReadError> {
             ));
         }
     }
-    tiles.sort_by_key(|t| t.id);
-    if let Some(w) = tiles.windows(2).find(|w| w[0].id == w[1].id) {
-        return Err(x
-            .loc(t)
-            .err(format!("tileset: tile id {} appears twice", w[0].id)));
-    }
+    super::sort_tiles(&x.loc(t), &mut tiles)?;
     Ok(Tileset {
         loc: x.loc(t),
         firstgid: 0,

@@ -196,12 +196,7 @@ pub(crate) fn tileset(x: &Xml<'_>, t: Node<'_, '_>) -> Result<Tileset, ReadError
             size,
         });
     }
-    tiles.sort_by_key(|t| t.id);
-    if let Some(w) = tiles.windows(2).find(|w| w[0].id == w[1].id) {
-        return Err(x
-            .at(t)
-            .err(format!("tileset: tile id {} appears twice", w[0].id)));
-    }
+    super::sort_tiles(&x.at(t), &mut tiles)?;
     Ok(Tileset {
         loc: x.at(t),
         firstgid: 0,
