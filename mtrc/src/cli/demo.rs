@@ -113,6 +113,7 @@ pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
         out,
         None,
         mtr_sim::experiment::SimParams::default(),
+        &super::CompileArgs::default(),
         ui,
     )?;
     let md = std::fs::read_to_string(&files[1]).unwrap_or_default();
@@ -159,6 +160,7 @@ pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
         None,
         &svg,
         mtr_sim::experiment::SimParams::default(),
+        &super::CompileArgs::default(),
         ui,
     )?;
     super::replay::replay(
@@ -171,6 +173,7 @@ pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
         Some(12),
         &png,
         mtr_sim::experiment::SimParams::default(),
+        &super::CompileArgs::default(),
         ui,
     )?;
     println!(

@@ -272,30 +272,9 @@ pub fn default_maps(name: &str) -> anyhow::Result<Vec<PathBuf>> {
 }
 
 /// Runs an experiment and writes its files; returns the paths written. Map
-/// files are compiled with the default compile options.
+/// files are compiled with `compile`.
 #[allow(clippy::too_many_arguments)]
 pub fn run_named(
-    name: &str,
-    maps: &[PathBuf],
-    runs: u32,
-    steps: u32,
-    seed: u64,
-    cameras: &[String],
-    quick: bool,
-    out: &Path,
-    threads: Option<usize>,
-    sim: SimParams,
-    ui: Ui,
-) -> anyhow::Result<Vec<PathBuf>> {
-    let compile = super::CompileArgs::default();
-    run_named_with(
-        name, maps, runs, steps, seed, cameras, quick, out, threads, sim, &compile, ui,
-    )
-}
-
-/// [`run_named`] with map files compiled with `compile`.
-#[allow(clippy::too_many_arguments)]
-pub fn run_named_with(
     name: &str,
     maps: &[PathBuf],
     runs: u32,
@@ -433,7 +412,7 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
     } else {
         args.maps.clone()
     };
-    let files = run_named_with(
+    let files = run_named(
         &args.name,
         &maps,
         runs,

@@ -63,40 +63,9 @@ pub struct ReplayResult {
     pub visibility: f64,
 }
 
-/// Runs and draws one replay (a map file compiled with the default
-/// compile options).
+/// Runs and draws one replay (a map file compiled with `compile`).
 #[allow(clippy::too_many_arguments)]
 pub fn replay(
-    map: &Path,
-    camera: &str,
-    steps: u32,
-    seed: u64,
-    targets: u32,
-    speed_ratio: f32,
-    frames: Option<u32>,
-    out: &Path,
-    sim: SimParams,
-    ui: Ui,
-) -> anyhow::Result<ReplayResult> {
-    let compile = super::CompileArgs::default();
-    replay_with(
-        map,
-        camera,
-        steps,
-        seed,
-        targets,
-        speed_ratio,
-        frames,
-        out,
-        sim,
-        &compile,
-        ui,
-    )
-}
-
-/// [`replay`] with a map file compiled with `compile`.
-#[allow(clippy::too_many_arguments)]
-pub fn replay_with(
     map: &Path,
     camera: &str,
     steps: u32,
@@ -212,7 +181,7 @@ pub fn replay_with(
 }
 
 pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
-    replay_with(
+    replay(
         &a.map,
         &a.camera,
         a.steps,
