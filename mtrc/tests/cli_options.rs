@@ -153,3 +153,44 @@ fn every_compiling_command_takes_every_compile_option() {
         );
     }
 }
+
+#[test]
+fn experiment_data_points_select_from_the_sweep_and_a_wrong_one_is_refused() {
+    let d = scratch("points");
+    let map = root().join("maps/bars.geojson");
+    let map = map.to_str().unwrap();
+    let base = [
+        "experiment",
+        "fig8b",
+        "--quick",
+        "--map",
+        map,
+        "--cameras",
+        "reactive",
+        "--steps",
+        "20",
+    ];
+    let mut ok: Vec<&str> = base.to_vec();
+    ok.extend(["--speed-ratios", "1,2", "--out", "e"]);
+    let (code, _, err) = mtrc_in(&d, &ok);
+    assert_eq!(code, 0, "{err}");
+    let csv = std::fs::read_to_string(d.join("e/fig8b.csv")).unwrap();
+    let ratios: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(3).unwrap())
+        .collect();
+    assert_eq!(ratios, ["1", "2"], "{csv}");
+    let mut bad: Vec<&str> = base.to_vec();
+    bad.extend(["--speed-ratios", "0.6", "--out", "f"]);
+    let (code, _, err) = mtrc_in(&d, &bad);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--speed-ratios 0.6") && err.contains("0.5, 1, 2"),
+        "{err}"
+    );
+    assert!(
+        !d.join("f").exists(),
+        "nothing is written for a refused run"
+    );
+}

@@ -326,6 +326,50 @@ pub fn select_cameras(scenarios: Vec<Scenario>, cams: &[CameraKind]) -> Vec<Scen
     out
 }
 
+/// The data points of `scenarios` whose target count is in `targets` and
+/// whose speed ratio is in `ratios` (an empty list keeps every value), in
+/// their order. Every run's seed depends on the environment and the run
+/// index only, so a narrowed sweep faces the very flocks of the whole one
+/// and its rows are the whole sweep's rows. A value that is no data point
+/// of the preset is an error that lists the preset's values.
+pub fn select_points(
+    scenarios: Vec<Scenario>,
+    targets: &[u32],
+    ratios: &[f32],
+) -> Result<Vec<Scenario>, String> {
+    fn values<T: PartialEq + Copy>(s: &[Scenario], f: impl Fn(&Scenario) -> T) -> Vec<T> {
+        let mut v = Vec::new();
+        for x in s.iter().map(f) {
+            if !v.contains(&x) {
+                v.push(x);
+            }
+        }
+        v
+    }
+    let have_t = values(&scenarios, |s| s.targets);
+    let have_r = values(&scenarios, |s| s.speed_ratio);
+    let list = |v: Vec<String>| v.join(", ");
+    if let Some(t) = targets.iter().find(|t| !have_t.contains(t)) {
+        return Err(format!(
+            "--targets {t}: not a data point of this experiment (target counts: {})",
+            list(have_t.iter().map(|x| x.to_string()).collect())
+        ));
+    }
+    if let Some(r) = ratios.iter().find(|r| !have_r.contains(r)) {
+        return Err(format!(
+            "--speed-ratios {r}: not a data point of this experiment (speed ratios: {})",
+            list(have_r.iter().map(|x| x.to_string()).collect())
+        ));
+    }
+    Ok(scenarios
+        .into_iter()
+        .filter(|s| {
+            (targets.is_empty() || targets.contains(&s.targets))
+                && (ratios.is_empty() || ratios.contains(&s.speed_ratio))
+        })
+        .collect())
+}
+
 /// One table row.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {

@@ -201,3 +201,57 @@ fn mtr_cameras_follow_a_group_in_an_open_room() {
         assert_eq!(r.violations, 0, "{r:?}");
     }
 }
+
+#[test]
+fn a_narrowed_sweep_gives_the_whole_sweeps_rows() {
+    // `--speed-ratios` / `--targets` promise the very flocks of the whole
+    // sweep: the oracle is the whole sweep run with the same seed.
+    let (scene, _) = compile("maps/bars.geojson");
+    let refs: Vec<&dyn Scene> = vec![&scene];
+    let cams = [CameraKind::Reactive, CameraKind::Mtr];
+    let run = |scenarios| {
+        let spec = ExperimentSpec {
+            name: "fig8b".into(),
+            scenarios,
+            runs: 2,
+            steps: 60,
+            seed: 3,
+            sim: SimParams::default(),
+        };
+        run_experiment(&refs, &spec, &|_, _| {}).unwrap()
+    };
+    let (all, _) = preset("fig8b", 1, true).unwrap();
+    let all = mtr_sim::experiment::select_cameras(all, &cams);
+    let whole = run(all.clone());
+    let narrow = run(mtr_sim::experiment::select_points(all.clone(), &[], &[1.0]).unwrap());
+    assert_eq!(narrow.len(), cams.len());
+    for r in &narrow {
+        assert_eq!(r.speed_ratio, 1.0);
+        let w = whole
+            .iter()
+            .find(|w| w.camera == r.camera && w.speed_ratio == 1.0)
+            .unwrap();
+        // Everything but the timing columns.
+        assert_eq!(
+            (
+                r.visibility_mean,
+                r.visibility_std,
+                r.distance_per_step,
+                r.runs_lost
+            ),
+            (
+                w.visibility_mean,
+                w.visibility_std,
+                w.distance_per_step,
+                w.runs_lost
+            ),
+            "{}",
+            r.camera
+        );
+    }
+    // A value that is no data point is refused, naming the preset's values.
+    let err = mtr_sim::experiment::select_points(all.clone(), &[], &[0.6]).unwrap_err();
+    assert!(err.contains("0.6") && err.contains("0.5, 1, 2"), "{err}");
+    let err = mtr_sim::experiment::select_points(all, &[10], &[]).unwrap_err();
+    assert!(err.contains("--targets 10") && err.contains("50"), "{err}");
+}

@@ -101,14 +101,17 @@ pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
     println!(
         "   Few but long runs keep the cameras in RESULTS.md's order; the numbers themselves move by a few hundredths."
     );
-    let cameras: Vec<String> = DEMO_CAMERAS.iter().map(|c| c.to_string()).collect();
+    let select = super::experiment::Selection {
+        cameras: DEMO_CAMERAS.iter().map(|c| c.to_string()).collect(),
+        ..Default::default()
+    };
     let files = run_named(
         "fig6",
         &mtr_paths,
         a.runs,
         a.steps,
         1,
-        &cameras,
+        &select,
         true,
         out,
         None,

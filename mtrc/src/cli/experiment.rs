@@ -32,6 +32,7 @@ pub const EXTERNAL: [&str; 4] = [
 Examples:
   mtrc experiment fig6 --quick --out out/fig6
   mtrc experiment fig8b --runs 32 --steps 10000 --out out/fig8b
+  mtrc experiment fig8b --speed-ratios 1 --cameras mtr,upper --out out/equal-speed
   mtrc experiment fig6 --map maps/bars.geojson --cameras mtr,var --runs 4 --out out/bars
   mtrc experiment maps --map big.geojson --cell-size auto --quick --out out/big
   mtrc experiment fig6 --combine out/a/fig6.csv --combine out/b/fig6.csv --out out/all
@@ -61,6 +62,16 @@ pub struct Args {
     /// Only these cameras (comma separated: reactive,io-25,io-50,var,mtr,mtr-noghost,mtr-nosearch,upper,oracle).
     #[arg(long, value_delimiter = ',')]
     pub cameras: Vec<String>,
+    /// Only these data points of the target-count sweep (comma separated,
+    /// e.g. `fig8a --targets 10,100`). The flocks are those of the whole
+    /// sweep, so the rows are the same.
+    #[arg(long, value_delimiter = ',')]
+    pub targets: Vec<u32>,
+    /// Only these data points of the speed-ratio sweep (comma separated,
+    /// e.g. `fig8b --speed-ratios 1`). The flocks are those of the whole
+    /// sweep, so the rows are the same.
+    #[arg(long, value_delimiter = ',')]
+    pub speed_ratios: Vec<f32>,
     /// Worker threads, 1-512 (default: all cores). Results do not depend on it, timings do.
     #[arg(long, value_parser = super::parse_threads)]
     pub threads: Option<usize>,
@@ -160,7 +171,7 @@ fn write_tables(
 fn combine(
     name: &str,
     inputs: &[PathBuf],
-    cameras: &[String],
+    select: &Selection,
     out: &Path,
 ) -> anyhow::Result<Vec<PathBuf>> {
     let Some((_, sweep)) = preset(name, 0, false) else {
@@ -178,9 +189,11 @@ fn combine(
                 .map_err(|e| super::bad_input(anyhow::anyhow!("{}: {e}", p.display())))?,
         );
     }
-    if !cameras.is_empty() {
-        rows.retain(|r| cameras.contains(&r.camera));
-    }
+    rows.retain(|r| {
+        (select.cameras.is_empty() || select.cameras.contains(&r.camera))
+            && (select.targets.is_empty() || select.targets.contains(&r.targets))
+            && (select.speed_ratios.is_empty() || select.speed_ratios.contains(&r.speed_ratio))
+    });
     mtr_sim::report::sort_rows(&mut rows);
     let mut protocols: Vec<String> = Vec::new();
     for r in &rows {
@@ -261,6 +274,18 @@ pub fn load_scene(path: &Path, compile: &super::CompileArgs, ui: Ui) -> anyhow::
     MtrScene::new(name, bytes).map_err(|e| super::bad_input(anyhow::anyhow!(e)))
 }
 
+/// Which data points of a preset to run: cameras, target counts and speed
+/// ratios (an empty list keeps the preset's).
+#[derive(Clone, Debug, Default)]
+pub struct Selection {
+    /// Camera names as `--cameras` takes them.
+    pub cameras: Vec<String>,
+    /// Target counts of the sweep to keep.
+    pub targets: Vec<u32>,
+    /// Speed ratios of the sweep to keep.
+    pub speed_ratios: Vec<f32>,
+}
+
 /// The default maps of an experiment.
 pub fn default_maps(name: &str) -> anyhow::Result<Vec<PathBuf>> {
     if name == "maps" {
@@ -280,7 +305,7 @@ pub fn run_named(
     runs: u32,
     steps: u32,
     seed: u64,
-    cameras: &[String],
+    select: &Selection,
     quick: bool,
     out: &Path,
     threads: Option<usize>,
@@ -296,7 +321,7 @@ pub fn run_named(
     let pool = pool.build().context("cannot start the worker threads")?;
     pool.install(|| {
         run_named_in_pool(
-            name, maps, runs, steps, seed, cameras, quick, out, sim, compile, ui,
+            name, maps, runs, steps, seed, select, quick, out, sim, compile, ui,
         )
     })
 }
@@ -308,7 +333,7 @@ fn run_named_in_pool(
     runs: u32,
     steps: u32,
     seed: u64,
-    cameras: &[String],
+    select: &Selection,
     quick: bool,
     out: &Path,
     sim: SimParams,
@@ -321,7 +346,7 @@ fn run_named_in_pool(
         )));
     };
     let mut filter = Vec::new();
-    for c in cameras {
+    for c in &select.cameras {
         filter.push(
             CameraKind::parse(c)
                 .with_context(|| format!("unknown camera `{c}`"))
@@ -336,6 +361,9 @@ fn run_named_in_pool(
     ui.note(format!("maps ready in {:.1} s", t0.elapsed().as_secs_f64()));
     let (mut scenarios, sweep) = preset(name, scenes.len(), quick).expect("checked above");
     scenarios = mtr_sim::experiment::select_cameras(scenarios, &filter);
+    scenarios =
+        mtr_sim::experiment::select_points(scenarios, &select.targets, &select.speed_ratios)
+            .map_err(|e| super::bad_input(anyhow::anyhow!(e)))?;
     let spec = ExperimentSpec {
         name: name.into(),
         scenarios,
@@ -401,8 +429,13 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
         )));
     }
     check_out(&args)?;
+    let select = Selection {
+        cameras: args.cameras.clone(),
+        targets: args.targets.clone(),
+        speed_ratios: args.speed_ratios.clone(),
+    };
     if !args.combine.is_empty() {
-        for f in combine(&args.name, &args.combine, &args.cameras, &args.out)? {
+        for f in combine(&args.name, &args.combine, &select, &args.out)? {
             println!("{}", f.display());
         }
         return Ok(());
@@ -418,7 +451,7 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
         runs,
         steps,
         args.seed,
-        &args.cameras,
+        &select,
         args.quick,
         &args.out,
         args.threads,
