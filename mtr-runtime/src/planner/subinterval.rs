@@ -30,69 +30,8 @@ pub(crate) fn best_subinterval(
     bins: &mut [i32; BINS + 1],
 ) -> Option<(f32, f32, u32, (f32, f32))> {
     let (wlo, whi) = win;
-    if !(wlo <= whi) {
-        return None;
-    }
     let b = BINS as f32;
-    // Only the bins whose centres lie in the window can be chosen: clear
-    // and scan just those (the window is a few cells wide at camera speed).
-    let jlo = libm::floorf(wlo * b - 0.5).max(0.0).min(b - 1.0) as usize;
-    let jhi = libm::ceilf(whi * b - 0.5).max(0.0).min(b - 1.0) as usize;
-    bins[jlo..=jhi + 1].fill(0);
-    let mut any = false;
-    for &[s, t] in iv {
-        let lo = s.max(wlo);
-        let hi = t.min(whi);
-        if !(lo <= hi) {
-            continue;
-        }
-        any = true;
-        let blo = libm::ceilf(lo * b - 0.5).max(0.0);
-        let bhi = libm::floorf(hi * b - 0.5).min(b - 1.0);
-        if blo <= bhi {
-            bins[blo as usize] += 1;
-            bins[bhi as usize + 1] -= 1;
-        }
-    }
-    if !any {
-        return None;
-    }
-    // The most targets any bin in the window holds: no weighted score can
-    // exceed it (the weight is at most 1).
-    let mut run = 0;
-    let mut top = 0;
-    for j in jlo..=jhi {
-        run += bins[j];
-        top = top.max(run);
-    }
-    let top = top as f32;
-    let mut run = 0;
-    let mut best: Option<(usize, f32, f32, f32)> = None;
-    for j in jlo..=jhi {
-        run += bins[j];
-        if run <= 0 {
-            continue;
-        }
-        // A bin whose raw count is below the best weighted score cannot win
-        // nor tie, so its weight is not needed.
-        if best.is_some_and(|bb| (run as f32) < bb.1) {
-            continue;
-        }
-        let c = (j as f32 + 0.5) / b;
-        // Once the best reaches the ceiling, a later bin can only tie, and
-        // a tie needs a smaller offset: past `prev` and farther from it than
-        // the best, no later bin can.
-        if best.is_some_and(|bb| bb.1 >= top && c > prev && c - prev > bb.2) {
-            break;
-        }
-        let w = so.weight(c);
-        let score = run as f32 * w;
-        let off = (c - prev).abs();
-        if best.is_none_or(|bb| score > bb.1 || (score == bb.1 && off < bb.2)) {
-            best = Some((j, score, off, w));
-        }
-    }
-    let Some((j, score, _, w)) = best else {
+    let Some((j, score, w)) = best_bin(iv, win, prev, so, bins)? else {
         let &[s, t] = iv.iter().find(|[s, t]| s.max(wlo) <= t.min(whi))?;
         return Some((s.max(wlo), t.min(whi), 1, (s, t)));
     };
@@ -121,4 +60,247 @@ pub(crate) fn best_subinterval(
     }
     let cnt = libm::roundf(score).max(1.0) as u32;
     Some((s.max(wlo), t.min(whi), cnt, (s, t)))
+}
+
+/// The winning bin of [`best_subinterval`] inside window `win`: `(index,
+/// weighted score, weight)`; `Some(None)` when intervals meet the window but
+/// cover no bin centre in it, `None` when none meets it. The winner is the
+/// bin with the highest weighted score, then the smallest offset from
+/// `prev`, then the smallest index.
+pub(crate) fn best_bin(
+    iv: &[[f32; 2]],
+    win: (f32, f32),
+    prev: f32,
+    so: Standoff,
+    bins: &mut [i32; BINS + 1],
+) -> Option<Option<(usize, f32, f32)>> {
+    let (wlo, whi) = win;
+    if !(wlo <= whi) {
+        return None;
+    }
+    let b = BINS as f32;
+    // Only the bins whose centres lie in the window can be chosen: clear
+    // and scan just those (the window is a few cells wide at camera speed).
+    let jlo = libm::floorf(wlo * b - 0.5).max(0.0).min(b - 1.0) as usize;
+    let jhi = libm::ceilf(whi * b - 0.5).max(0.0).min(b - 1.0) as usize;
+    bins[jlo..=jhi + 1].fill(0);
+    let mut any = false;
+    for &[s, t] in iv {
+        let lo = s.max(wlo);
+        let hi = t.min(whi);
+        if !(lo <= hi) {
+            continue;
+        }
+        any = true;
+        let blo = libm::ceilf(lo * b - 0.5).max(0.0);
+        let bhi = libm::floorf(hi * b - 0.5).min(b - 1.0);
+        if blo <= bhi {
+            bins[blo as usize] += 1;
+            bins[bhi as usize + 1] -= 1;
+        }
+    }
+    if !any {
+        return None;
+    }
+    // Prefix sums in place: `bins[j]` becomes the number of intervals
+    // holding bin `j`'s centre; `top` is the most any bin in the window
+    // holds, a ceiling on every weighted score (the weight is at most 1).
+    let mut run = 0;
+    let mut top = 0;
+    for v in &mut bins[jlo..=jhi] {
+        run += *v;
+        *v = run;
+        top = top.max(run);
+    }
+    let top = top as f32;
+    // Visiting the
+    // bins outward from `prev` (offset non-decreasing; on an equal offset
+    // the lower bin first) means a later bin must score strictly higher to
+    // win, so the scan skips every bin whose raw count is below the best
+    // score and stops once the best reaches the ceiling: the same winner as
+    // scoring every bin, for a few weight evaluations instead of one per bin.
+    let centre = |j: usize| (j as f32 + 0.5) / b;
+    let split = (jlo..=jhi).find(|&j| centre(j) > prev).unwrap_or(jhi + 1);
+    let (mut left, mut right) = (split, split); // next: left − 1 and right
+    let mut best: Option<(usize, f32, f32, f32)> = None;
+    loop {
+        let l_off = (left > jlo).then(|| (centre(left - 1) - prev).abs());
+        let r_off = (right <= jhi).then(|| (centre(right) - prev).abs());
+        let (j, off) = match (l_off, r_off) {
+            (Some(lo), Some(ro)) if lo <= ro => (left - 1, lo),
+            (_, Some(ro)) => (right, ro),
+            (Some(lo), None) => (left - 1, lo),
+            (None, None) => break,
+        };
+        if j < split {
+            left -= 1;
+        } else {
+            right += 1;
+        }
+        let run = bins[j];
+        if run <= 0 {
+            continue;
+        }
+        if let Some(bb) = best {
+            if bb.1 >= top {
+                break;
+            }
+            if (run as f32) < bb.1 {
+                continue;
+            }
+        }
+        let w = so.weight(centre(j));
+        let score = run as f32 * w;
+        if best.is_none_or(|bb| score > bb.1 || (score == bb.1 && off < bb.2)) {
+            best = Some((j, score, off, w));
+        }
+    }
+    Some(best.map(|(j, score, _, w)| (j, score, w)))
+}
+
+#[cfg(test)]
+mod tests {
+    //! The outward scan against scoring every bin (the rule, without any
+    //! pruning): the same bin, score and weight, bit for bit, on random
+    //! intervals, windows, `prev` and groups built to tie often (endpoints
+    //! and `prev` on bin centres and bin edges; half the cases without a
+    //! stand-off, where every weight is 1).
+    extern crate std;
+    use super::super::standoff::{GROUP0, Group, LIN0, Lin, Standoff};
+    use super::*;
+    use std::vec::Vec;
+
+    /// Counts each bin centre's intervals directly and scores every bin in
+    /// the window in index order, keeping the first best by score, then by
+    /// a strictly smaller offset.
+    fn every_bin(
+        iv: &[[f32; 2]],
+        win: (f32, f32),
+        prev: f32,
+        so: Standoff,
+    ) -> Option<Option<(usize, f32, f32)>> {
+        let (wlo, whi) = win;
+        let b = BINS as f32;
+        let clipped: Vec<(f32, f32)> = iv
+            .iter()
+            .map(|&[s, t]| (s.max(wlo), t.min(whi)))
+            .filter(|(lo, hi)| lo <= hi)
+            .collect();
+        if clipped.is_empty() {
+            return None;
+        }
+        let jlo = libm::floorf(wlo * b - 0.5).max(0.0).min(b - 1.0) as usize;
+        let jhi = libm::ceilf(whi * b - 0.5).max(0.0).min(b - 1.0) as usize;
+        let mut best: Option<(usize, f32, f32, f32)> = None;
+        for j in jlo..=jhi {
+            // Bin j is held when j lies in [ceil(lo·B − ½), floor(hi·B − ½)].
+            let held = clipped
+                .iter()
+                .filter(|(lo, hi)| {
+                    let (blo, bhi) = (libm::ceilf(lo * b - 0.5), libm::floorf(hi * b - 0.5));
+                    blo <= j as f32 && j as f32 <= bhi
+                })
+                .count();
+            if held == 0 {
+                continue;
+            }
+            let c = (j as f32 + 0.5) / b;
+            let w = so.weight(c);
+            let score = held as f32 * w;
+            let off = (c - prev).abs();
+            if best.is_none_or(|bb| score > bb.1 || (score == bb.1 && off < bb.2)) {
+                best = Some((j, score, off, w));
+            }
+        }
+        Some(best.map(|(j, score, _, w)| (j, score, w)))
+    }
+
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            self.0
+        }
+        fn f(&mut self) -> f32 {
+            (self.next() >> 40) as f32 / (1u64 << 24) as f32
+        }
+        /// A path parameter, often exactly on a bin centre or a bin edge.
+        fn param(&mut self) -> f32 {
+            let b = BINS as f32;
+            match self.next() % 4 {
+                0 => ((self.next() % BINS as u64) as f32 + 0.5) / b,
+                1 => (self.next() % (BINS as u64 + 1)) as f32 / b,
+                _ => self.f(),
+            }
+        }
+    }
+
+    #[test]
+    fn outward_scan_picks_what_scoring_every_bin_picks() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut bins = [0i32; BINS + 1];
+        let (mut winners, mut standoff_winners) = (0, 0);
+        for case in 0..40_000 {
+            let n = (rng.next() % 40) as usize;
+            let iv: Vec<[f32; 2]> = (0..n)
+                .map(|_| {
+                    let (a, z) = (rng.param(), rng.param());
+                    [a.min(z), a.max(z)]
+                })
+                .collect();
+            let (a, z) = (rng.param(), rng.param());
+            // Windows from a few bins wide (camera speed) to the whole path.
+            let win = if case % 3 == 0 {
+                (a.min(z), a.max(z))
+            } else {
+                let w = 0.05 * rng.f();
+                ((a - w).max(0.0), (a + w).min(1.0))
+            };
+            let prev = if case % 5 == 0 {
+                rng.param()
+            } else {
+                0.5 * (win.0 + win.1)
+            };
+            let so = if case % 2 == 0 {
+                Standoff {
+                    lin: LIN0,
+                    grp: GROUP0,
+                    tan_half: 0.0,
+                }
+            } else {
+                let len = 20.0 + 200.0 * rng.f();
+                let lin = Lin {
+                    f: rng.f(),
+                    p: [50.0, 50.0],
+                    tau: [0.6, 0.8],
+                    len,
+                };
+                let v = 1.0 + 30.0 * rng.f();
+                let grp = Group {
+                    c: [50.0 + 40.0 * (rng.f() - 0.5), 50.0 + 40.0 * (rng.f() - 0.5)],
+                    cov: [v, 0.3 * v * (rng.f() - 0.5), v * (0.2 + rng.f())],
+                    n: 10,
+                };
+                Standoff {
+                    lin,
+                    grp,
+                    tan_half: 0.2 + rng.f(),
+                }
+            };
+            let got = best_bin(&iv, win, prev, so, &mut bins);
+            let want = every_bin(&iv, win, prev, so);
+            assert_eq!(got, want, "case {case}: {iv:?} window {win:?} prev {prev}");
+            if let Some(Some((_, _, w))) = want {
+                winners += 1;
+                standoff_winners += usize::from(w < 1.0);
+            }
+        }
+        // The cases exercise both regimes.
+        assert!(
+            winners > 25_000 && standoff_winners > 2_000,
+            "{winners} {standoff_winners}"
+        );
+    }
 }
