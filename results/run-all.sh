@@ -1,6 +1,6 @@
 #!/bin/bash
 # Reproduces every table and plot under results/ (RESULTS.md says what each is).
-# About 2 hours of both cores of a 2-core machine without the IO cameras at the
+# About 3 hours of both cores of a 2-core machine without the IO cameras at the
 # paper protocol (the first IO line alone is about 1.2 core-hours). Visibility
 # numbers depend on the seed only; timings depend on the machine's load.
 set -euo pipefail
@@ -19,6 +19,12 @@ $M experiment maps --cameras reactive,var,mtr-noghost,oracle --out results/maps-
 $M experiment maps --cameras mtr-nosearch,mtr,upper --out results/maps-mtr
 $M experiment maps --combine results/maps-rest/maps.csv --combine results/maps-mtr/maps.csv --out results/maps-main
 $M experiment fig8b --speed-ratios 1 --cameras $C --out results/fig8b-equal-speed
+for r in 0.75 1.5 2; do
+  $M experiment fig8b --speed-ratios $r --cameras $C --out results/fig8b-paper-$r
+done
+$M experiment fig8b --combine results/fig6-main/fig6.csv --combine results/fig8b-paper-0.75/fig8b.csv \
+  --combine results/fig8b-equal-speed/fig8b.csv --combine results/fig8b-paper-1.5/fig8b.csv \
+  --combine results/fig8b-paper-2/fig8b.csv --cameras $C --out results/fig8b-main
 # Shorter runs (8 runs x 4,000 steps; the same flocks for every camera).
 $M experiment maps "${EXT[@]}" --cameras $C --runs 8 --steps 4000 --out results/external-8x4000
 $M experiment maps --cameras io-25 --runs 8 --steps 4000 --out results/maps-io
