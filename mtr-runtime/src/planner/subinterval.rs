@@ -113,12 +113,12 @@ pub(crate) fn best_bin(
         top = top.max(run);
     }
     let top = top as f32;
-    // Visiting the
-    // bins outward from `prev` (offset non-decreasing; on an equal offset
-    // the lower bin first) means a later bin must score strictly higher to
-    // win, so the scan skips every bin whose raw count is below the best
-    // score and stops once the best reaches the ceiling: the same winner as
-    // scoring every bin, for a few weight evaluations instead of one per bin.
+    // Visiting the bins outward from `prev` (offset non-decreasing; on an
+    // equal offset the lower bin first) means a later bin must score
+    // strictly higher to win, so the scan skips every bin whose raw count is
+    // below the best score and stops once the best reaches the ceiling: the
+    // same winner as scoring every bin, for a few weight evaluations instead
+    // of one per bin.
     let centre = |j: usize| (j as f32 + 0.5) / b;
     let split = (jlo..=jhi).find(|&j| centre(j) > prev).unwrap_or(jhi + 1);
     let (mut left, mut right) = (split, split); // next: left − 1 and right
