@@ -194,3 +194,32 @@ fn experiment_data_points_select_from_the_sweep_and_a_wrong_one_is_refused() {
         "nothing is written for a refused run"
     );
 }
+
+#[test]
+fn a_wrong_data_point_is_refused_before_any_map_is_read() {
+    // The map does not exist: were it read first, the error would be about it.
+    let d = scratch("points-early");
+    let (code, _, err) = mtrc_in(
+        &d,
+        &[
+            "experiment",
+            "fig8a",
+            "--map",
+            "no-such-map.geojson",
+            "--targets",
+            "7",
+            "--out",
+            "g",
+        ],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--targets 7") && err.contains("10, 20, 30"),
+        "{err}"
+    );
+    assert!(!err.contains("no-such-map"), "{err}");
+    assert!(
+        !d.join("g").exists(),
+        "nothing is written for a refused run"
+    );
+}

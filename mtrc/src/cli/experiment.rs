@@ -353,6 +353,11 @@ fn run_named_in_pool(
                 .map_err(super::bad_input)?,
         );
     }
+    // Refuse a data point the preset does not have before any map is
+    // read: compiling large maps takes seconds.
+    let (one_env, _) = preset(name, 1, quick).expect("checked above");
+    mtr_sim::experiment::select_points(one_env, &select.targets, &select.speed_ratios)
+        .map_err(|e| super::bad_input(anyhow::anyhow!(e)))?;
     let t0 = Instant::now();
     let scenes: Vec<MtrScene> = maps
         .iter()
