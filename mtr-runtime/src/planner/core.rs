@@ -1154,6 +1154,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             b.active = true;
             b.goal = u32::MAX;
             b.possible = MtrSet::EMPTY;
+            b.recent = MtrSet::EMPTY;
             if let Some(c) = map.cell_at(anchor) {
                 for e in map.entries(c) {
                     if e.mtr < n {
@@ -1181,9 +1182,11 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         while self.st.belief.walked >= spread_len && rounds < 64 {
             self.st.belief.walked -= spread_len;
             rounds += 1;
+            let b = &mut self.st.belief;
             if let Some(sc) = self.st.scratch.search() {
-                sc.spread(n, &mut self.st.belief.possible, neighbours);
+                sc.spread(n, &mut b.possible, &b.recent, neighbours);
             }
+            b.recent = MtrSet::EMPTY;
         }
         // 4. Never empty.
         if self.st.belief.possible.is_empty() {
@@ -1195,9 +1198,10 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         }
         // 5. Goal.
         let cam = self.st.pose.pos;
+        let reach = walk * self.st.belief.blind as f32;
         let cost = |m: u32| {
             let mid = map.path_point(m, 0.5);
-            dist(mid, anchor) + 0.5 * dist(mid, cam)
+            (dist(mid, anchor) - reach).max(0.0) + 0.5 * dist(mid, cam)
         };
         let mut best: Option<(u32, f32)> = None;
         for m in 0..n {
@@ -1252,6 +1256,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         if dist(new, cam) < 1e-3 * map.cell_size() || dist(new, goal_mid) < map.cell_size() {
             // Arrived, or no way on from here: this goal is done.
             self.st.belief.possible.remove(goal);
+            self.st.belief.recent.insert(goal);
         }
         self.st.pose.pos = new;
         self.st.mode = Mode::Approach(None);
@@ -1282,6 +1287,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             let d = dist(mid, pose.pos);
             if d < cs {
                 self.st.belief.possible.remove(m);
+                self.st.belief.recent.insert(m);
                 continue;
             }
             if !(d <= view.r_far + 0.5 * map.path_length(m)) {
@@ -1293,6 +1299,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 .count();
             if k >= 2 {
                 self.st.belief.possible.remove(m);
+                self.st.belief.recent.insert(m);
             }
         }
     }

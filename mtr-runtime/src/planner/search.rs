@@ -8,7 +8,8 @@
 //! group most likely is and that it has not looked at since.
 //!
 //! The belief is a set over MTRs (a bitset of [`SEARCH_MTRS`] bits, 256
-//! bytes): *possible* = the group may be in this MTR's region. It is kept
+//! bytes): *possible* = the group may be in this MTR's region; a second
+//! bitset holds the MTRs cleared since the last spread. It is kept
 //! like a pursuit–evasion frontier:
 //!
 //! 1. **Start** (the step the search begins): the MTRs whose regions hold
@@ -18,7 +19,12 @@
 //!    time the accumulated distance passes the map's mean supporting-path
 //!    length (an MTR's extent), every neighbour of a possible MTR becomes
 //!    possible (one ring of the adjacency graph). A cleared MTR next to a
-//!    possible one is possible again: the group may have walked back in.
+//!    possible one is possible again — the group may have walked back in —
+//!    but not at the first spread after it was cleared: to get in, the
+//!    group must walk about an MTR's extent, one spread's distance. (Without
+//!    that rule, once nearly every MTR is possible, what the camera has just
+//!    cleared is possible again a few steps later, and the nearest goal
+//!    pulls the camera back to it: it dithers in one place.)
 //! 3. **Negative information:** an MTR is cleared when the camera, from
 //!    its pose this step, sees two of three points of its supporting path
 //!    (at 10 %, 50 % and 90 % of it) under the runtime's `sees` rule — the
@@ -27,11 +33,15 @@
 //! 4. **Never empty:** if everything possible has been cleared, the
 //!    frontier is spread at once; if that adds nothing (the whole graph
 //!    was swept), every MTR is possible again.
-//! 5. **Goal:** the possible MTR minimising `|mid − anchor| + ½·|mid −
-//!    camera|` (mid = its path's midpoint, anchor = the dead-reckoned last
-//!    position): the sweep starts where the group most likely went and
-//!    moves outward, preferring what is near. The goal is kept until it
-//!    is cleared or another costs under 0.8× as much (no dithering).
+//! 5. **Goal:** the possible MTR minimising `max(0, |mid − anchor| − R)
+//!    + ½·|mid − camera|` (mid = its path's midpoint, anchor = the
+//!    dead-reckoned last position, R = v_T^max · blind time, the distance
+//!    the group can have walked): the sweep starts where the group most
+//!    likely went; as R grows, every MTR the group can have reached counts
+//!    alike and the camera sweeps what is nearest to it. The goal is kept
+//!    until it is cleared (seen, arrived at, or out of reach): a camera
+//!    that switched to whatever became cheaper went back and forth between
+//!    two goals while the group was elsewhere.
 //! 6. **Move:** a breadth-first search over the MTR adjacency from the
 //!    MTRs at the camera's cell to the goal gives the next hop; the camera
 //!    heads for the point of that hop's path nearest the goal by the route
@@ -39,7 +49,8 @@
 //!    It looks at the goal's midpoint, and sweeps its cone (α/2 per step)
 //!    once it stands there.
 //!
-//! Memory: the bitset and a few numbers in the planner value; the
+//! Memory: two bitsets (possible, and cleared since the last spread) and a
+//! few numbers in the planner value; the
 //! breadth-first search uses the planner's scratch place (shared with the
 //! LP and the route search, used one at a time). Maps with more than
 //! [`SEARCH_MTRS`] MTRs: the rest are not searched (`Status::SEARCH_LIMITED`).
@@ -113,6 +124,8 @@ pub struct SearchInfo {
 pub(crate) struct Belief {
     /// The group may be in these MTRs' regions.
     pub(crate) possible: MtrSet,
+    /// Cleared since the last spread: the next spread leaves them clear.
+    pub(crate) recent: MtrSet,
     /// Steps since a target was last in view. [Unit: steps]
     pub(crate) blind: u32,
     /// The search is running (started this blind spell).
@@ -126,6 +139,7 @@ pub(crate) struct Belief {
 impl Belief {
     pub(crate) const NEW: Belief = Belief {
         possible: MtrSet::EMPTY,
+        recent: MtrSet::EMPTY,
         blind: 0,
         active: false,
         walked: 0.0,
@@ -216,8 +230,9 @@ impl SearchScratch {
         None
     }
 
-    /// One ring of spread: every neighbour of a member of `set` joins it.
-    pub(crate) fn spread<F>(&mut self, n: u32, set: &mut MtrSet, neighbours: F)
+    /// One ring of spread: every neighbour of a member of `set` joins it,
+    /// but for the members of `keep_out`.
+    pub(crate) fn spread<F>(&mut self, n: u32, set: &mut MtrSet, keep_out: &MtrSet, neighbours: F)
     where
         F: Fn(u32, &mut dyn FnMut(u32)),
     {
@@ -232,7 +247,7 @@ impl SearchScratch {
         for j in 0..k {
             let m = u32::from(self.queue[j]);
             neighbours(m, &mut |m2| {
-                if (m2 as usize) < n {
+                if (m2 as usize) < n && !keep_out.contains(m2) {
                     set.insert(m2);
                 }
             });
