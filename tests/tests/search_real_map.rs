@@ -1,18 +1,22 @@
-//! The searching camera on a real game map, a run on which it used to go
-//! back and forth between two goals for the last 3,700 steps (*AR0011SR*,
-//! the map bundled in `maps/external/`, 50 targets, speed ratio 0.5: the
-//! `mtrc replay` run with seed 28, the first of a sweep of 30 seeds with a
-//! run lost for good). Once nearly every MTR was possible, what the camera
-//! had just cleared was possible again a few steps later and, being near,
-//! pulled it back: the belief kept it in one corridor while the group was
-//! across the map.
+//! The searching camera on real game maps (bundled in `maps/external/`, 50
+//! targets, speed ratio 0.5, the `mtrc replay` runs of the seeds named),
+//! on runs that earlier forms of the search lost for good:
+//!
+//! * *AR0011SR*, seed 28 (the first of a sweep of 30 seeds with a run lost
+//!   for good): once nearly every MTR was possible, what the camera had just
+//!   cleared was possible again a few steps later and, being near, pulled
+//!   it back: it went back and forth between two goals for the last 3,352
+//!   steps while the group was across the map.
+//! * *den520d*, seed 16: a goal chosen as the nearest as the crow flies was
+//!   a midpoint behind a wall; the route search's best try led the camera
+//!   to and fro below it, and then below a second one, for 5,000 steps.
 //!
 //! Asserted: the run is not lost (its last 1,000 steps see a target), and
 //! in every blind spell of 200 steps or more the camera keeps moving onto
 //! new ground — the cells it stands on number at least half the cells it
 //! could cross at full speed in that time (a camera that walks back and
 //! forth over one stretch stands on far fewer: 490 of 1,676 in the spell
-//! that lost this run).
+//! that lost the AR0011SR run).
 
 use std::collections::HashSet;
 use std::path::PathBuf;
@@ -26,16 +30,28 @@ use mtrc::compile::compile;
 use mtrc::model::CompileParams;
 use mtrc::read::{ReadOptions, read_map};
 
-fn ar0011sr() -> MtrScene {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../maps/external/AR0011SR.map");
+fn bundled(name: &str) -> MtrScene {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../maps/external")
+        .join(format!("{name}.map"));
     let map = read_map(&path, &ReadOptions::default()).expect("bundled map reads");
     let c = compile(&map, &CompileParams::default()).expect("bundled map compiles");
-    MtrScene::new("AR0011SR", mtrc::mtrfile::to_bytes(&c)).expect("loads")
+    MtrScene::new(name, mtrc::mtrfile::to_bytes(&c)).expect("loads")
 }
 
 #[test]
 fn the_blind_camera_does_not_dither_between_two_goals_on_ar0011sr() {
-    let scene = ar0011sr();
+    keeps_searching("AR0011SR", 28);
+}
+
+#[test]
+fn the_blind_camera_does_not_shuttle_below_a_goal_behind_a_wall_on_den520d() {
+    keeps_searching("den520d", 16);
+}
+
+/// Runs the replay of `seed` on the bundled map `name` and checks it.
+fn keeps_searching(name: &str, seed: u64) {
+    let scene = bundled(name);
     let loaded = scene.load().expect("loads");
     let env = loaded.env();
     let cam = SimParams::default().camera(env.cell_size(), 0.5);
@@ -44,7 +60,7 @@ fn the_blind_camera_does_not_dither_between_two_goals_on_ar0011sr() {
         flock: FlockParams::new(50, cam.target_speed),
         camera: cam,
         steps,
-        seed: run_seed(28, "AR0011SR", 0),
+        seed: run_seed(seed, name, 0),
     };
     let mut poses = Vec::new();
     let mut seen = Vec::new();

@@ -7,7 +7,9 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 use super::memory::{EMPTY, Work};
-use super::search::{Belief, MtrSet, SEARCH_AFTER, SEARCH_MTRS, SearchInfo, SearchScratch};
+use super::search::{
+    Belief, MtrSet, SEARCH_AFTER, SEARCH_MTRS, SEARCH_STALL, SearchInfo, SearchScratch,
+};
 use super::standoff::{GROUP0, Group, LIN0, Lin, Standoff};
 use super::subinterval::best_subinterval;
 use super::{BINS, MAX_NEIGHBOURS, PlannerConfig, SLOTS, Status, StepOutput, TargetObs};
@@ -1196,21 +1198,53 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 self.st.belief.possible.fill(n);
             }
         }
-        // 5. Goal.
+        // 5. Goal: by the way there over the MTR graph.
         let cam = self.st.pose.pos;
         let reach = walk * self.st.belief.blind as f32;
+        let starts = || {
+            map.cell_at(cam)
+                .into_iter()
+                .flat_map(|c| map.entries(c))
+                .map(|e| e.mtr)
+        };
+        let on_graph = starts().next().is_some();
+        let Some(sc) = self.st.scratch.search() else {
+            return;
+        };
+        if on_graph {
+            sc.depths(n, starts(), neighbours);
+        }
+        let sc: &SearchScratch = sc;
         let cost = |m: u32| {
             let mid = map.path_point(m, 0.5);
-            (dist(mid, anchor) - reach).max(0.0) + 0.5 * dist(mid, cam)
+            let way = if on_graph {
+                match sc.depth(m) {
+                    Some(h) => dist(mid, cam).max(h as f32 * spread_len),
+                    None => f32::INFINITY,
+                }
+            } else {
+                dist(mid, cam)
+            };
+            (dist(mid, anchor) - reach).max(0.0) + 0.5 * way
         };
-        let mut best: Option<(u32, f32)> = None;
-        for m in 0..n {
-            if self.st.belief.possible.contains(m) {
-                let c = cost(m);
-                if c.is_finite() && best.is_none_or(|b| c < b.1) {
-                    best = Some((m, c));
+        let cheapest = |possible: &MtrSet| {
+            let mut best: Option<(u32, f32)> = None;
+            for m in 0..n {
+                if possible.contains(m) {
+                    let c = cost(m);
+                    if c.is_finite() && best.is_none_or(|b| c < b.1) {
+                        best = Some((m, c));
+                    }
                 }
             }
+            best
+        };
+        let mut best = cheapest(&self.st.belief.possible);
+        if best.is_none() {
+            // Nothing possible can be reached from here: the reachable part
+            // has been swept, so all of it may hold the group again.
+            self.st.belief.possible.fill(n);
+            best = cheapest(&self.st.belief.possible);
         }
         let Some((bm, bc)) = best else {
             return;
@@ -1221,19 +1255,18 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         } else {
             bm
         };
+        if goal != self.st.belief.goal {
+            self.st.belief.goal_best = f32::INFINITY;
+            self.st.belief.stall = 0;
+        }
         self.st.belief.goal = goal;
         // 6. Move: next hop over the MTR graph, then the route search.
         let goal_mid = map.path_point(goal, 0.5);
-        let starts = map
-            .cell_at(cam)
-            .into_iter()
-            .flat_map(|c| map.entries(c))
-            .map(|e| e.mtr);
         let hop = self
             .st
             .scratch
             .search()
-            .and_then(|sc| sc.next_hop(n, starts, goal, neighbours))
+            .and_then(|sc| sc.next_hop(n, starts(), goal, neighbours))
             .unwrap_or(goal);
         let target = if hop == goal {
             goal_mid
@@ -1253,10 +1286,23 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 .map(|wp| move_toward(cam, wp, step))
         };
         let new = moved.unwrap_or(cam);
-        if dist(new, cam) < 1e-3 * map.cell_size() || dist(new, goal_mid) < map.cell_size() {
-            // Arrived, or no way on from here: this goal is done.
-            self.st.belief.possible.remove(goal);
-            self.st.belief.recent.insert(goal);
+        let to_goal = dist(new, goal_mid);
+        let b = &mut self.st.belief;
+        if to_goal < b.goal_best - 0.5 * map.cell_size() {
+            b.goal_best = to_goal;
+            b.stall = 0;
+        } else {
+            b.stall = b.stall.saturating_add(1);
+        }
+        if dist(new, cam) < 1e-3 * map.cell_size()
+            || to_goal < map.cell_size()
+            || b.stall >= SEARCH_STALL
+        {
+            // Arrived, no way on from here, or no nearer for too long:
+            // this goal is done.
+            b.possible.remove(goal);
+            b.recent.insert(goal);
+            b.goal = u32::MAX;
         }
         self.st.pose.pos = new;
         self.st.mode = Mode::Approach(None);

@@ -33,15 +33,22 @@
 //! 4. **Never empty:** if everything possible has been cleared, the
 //!    frontier is spread at once; if that adds nothing (the whole graph
 //!    was swept), every MTR is possible again.
-//! 5. **Goal:** the possible MTR minimising `max(0, |mid − anchor| − R)
-//!    + ½·|mid − camera|` (mid = its path's midpoint, anchor = the
+//! 5. **Goal:** among the possible MTRs the camera can reach over the MTR
+//!    graph, the one minimising `max(0, |mid − anchor| − R) + ½·max(|mid −
+//!    camera|, hops · L)` (mid = its path's midpoint, anchor = the
 //!    dead-reckoned last position, R = v_T^max · blind time, the distance
-//!    the group can have walked): the sweep starts where the group most
-//!    likely went; as R grows, every MTR the group can have reached counts
-//!    alike and the camera sweeps what is nearest to it. The goal is kept
-//!    until it is cleared (seen, arrived at, or out of reach): a camera
-//!    that switched to whatever became cheaper went back and forth between
-//!    two goals while the group was elsewhere.
+//!    the group can have walked, hops = its hop count from the camera's
+//!    MTRs, L = the mean path length): the sweep starts where the group
+//!    most likely went; as R grows, every MTR the group can have reached
+//!    counts alike and the camera sweeps what is nearest to it — nearest by
+//!    the way there, not through a wall. (Nearest as the crow flies, the
+//!    camera chose two midpoints behind a wall in turn and shuttled below
+//!    them.) When the camera stands on no MTR, straight-line distance. The goal is kept
+//!    until it is cleared (seen or arrived at), another costs under 0.8×
+//!    as much, or it is out of reach: the camera has not come half a cell
+//!    nearer to it in [`SEARCH_STALL`] steps (a camera sent to a midpoint
+//!    behind a wall could otherwise shuttle between two waypoints for
+//!    good).
 //! 6. **Move:** a breadth-first search over the MTR adjacency from the
 //!    MTRs at the camera's cell to the goal gives the next hop; the camera
 //!    heads for the point of that hop's path nearest the goal by the route
@@ -59,6 +66,12 @@
 
 /// Most MTRs the search keeps a belief over.
 pub const SEARCH_MTRS: usize = 2048;
+/// Steps without coming half a cell nearer the goal after which the goal
+/// counts as out of reach and is dropped: 50 cells of travel at the default
+/// camera speed, room for a detour round an obstacle, but an end to a camera
+/// that shuttles between two waypoints the route search gives in turn.
+/// [Unit: steps]
+pub const SEARCH_STALL: u32 = 100;
 /// Blind steps before the search takes over from the ghosts (the ghosts'
 /// dead reckoning is the better guess just after the group turned a
 /// corner). [Unit: steps]
@@ -134,6 +147,10 @@ pub(crate) struct Belief {
     pub(crate) walked: f32,
     /// The MTR the camera is heading for (`u32::MAX`: none yet).
     pub(crate) goal: u32,
+    /// Nearest the camera has come to the goal's midpoint. [Unit: world units]
+    pub(crate) goal_best: f32,
+    /// Steps since the camera last came half a cell nearer the goal. [Unit: steps]
+    pub(crate) stall: u32,
 }
 
 impl Belief {
@@ -144,6 +161,8 @@ impl Belief {
         active: false,
         walked: 0.0,
         goal: u32::MAX,
+        goal_best: f32::INFINITY,
+        stall: 0,
     };
 }
 
@@ -228,6 +247,51 @@ impl SearchScratch {
             k = p;
         }
         None
+    }
+
+    /// Hop counts over `neighbours` from the MTRs in `starts` (ids below
+    /// `n`): afterwards [`SearchScratch::depth`] gives each MTR's, `None`
+    /// where it cannot be reached. Overwrites what
+    /// [`SearchScratch::next_hop`] left, and the other way round.
+    pub(crate) fn depths<I, F>(&mut self, n: u32, starts: I, neighbours: F)
+    where
+        I: Iterator<Item = u32>,
+        F: Fn(u32, &mut dyn FnMut(u32)),
+    {
+        let n = (n as usize).min(SEARCH_MTRS);
+        self.parent[..n].fill(NONE);
+        let (mut head, mut tail) = (0usize, 0usize);
+        for s in starts {
+            if (s as usize) < n && self.parent[s as usize] == NONE {
+                self.parent[s as usize] = 0;
+                self.queue[tail] = s as u16;
+                tail += 1;
+            }
+        }
+        while head < tail {
+            let m = u32::from(self.queue[head]);
+            head += 1;
+            let d = self.parent[m as usize].saturating_add(1).min(NONE - 1);
+            let parent = &mut self.parent;
+            let queue = &mut self.queue;
+            neighbours(m, &mut |m2| {
+                let i = m2 as usize;
+                if i >= n || parent[i] != NONE || tail >= n {
+                    return;
+                }
+                parent[i] = d;
+                queue[tail] = m2 as u16;
+                tail += 1;
+            });
+        }
+    }
+
+    /// The hop count [`SearchScratch::depths`] found for `m`.
+    pub(crate) fn depth(&self, m: u32) -> Option<u32> {
+        match self.parent.get(m as usize) {
+            Some(&d) if d != NONE => Some(u32::from(d)),
+            _ => None,
+        }
     }
 
     /// One ring of spread: every neighbour of a member of `set` joins it,
