@@ -43,12 +43,12 @@
 //!    counts alike and the camera sweeps what is nearest to it — nearest by
 //!    the way there, not through a wall. (Nearest as the crow flies, the
 //!    camera chose two midpoints behind a wall in turn and shuttled below
-//!    them.) When the camera stands on no MTR, straight-line distance. The goal is kept
-//!    until it is cleared (seen or arrived at), another costs under 0.8×
-//!    as much, or it is out of reach: the camera has not come half a cell
-//!    nearer to it in [`SEARCH_STALL`] steps (a camera sent to a midpoint
-//!    behind a wall could otherwise shuttle between two waypoints for
-//!    good).
+//!    them.) When the camera stands on no MTR, straight-line distance.
+//!    The goal is kept until it is cleared (seen or arrived at), another
+//!    costs under 0.8× as much, or it is out of reach: the camera has not
+//!    come half a cell nearer to it in [`SEARCH_STALL`] steps (a camera
+//!    sent to a midpoint behind a wall could otherwise shuttle between two
+//!    waypoints for good).
 //! 6. **Move:** a breadth-first search over the MTR adjacency from the
 //!    MTRs at the camera's cell to the goal gives the next hop; the camera
 //!    heads for the point of that hop's path nearest the goal by the route
