@@ -764,13 +764,36 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// Greedy sub-interval choice for slot `c` over steps `from..h`,
     /// starting from the reachable range `r0`. Writes `sub[c][from..k]` and
     /// returns `(k, score)` (k = end of the feasible prefix).
-    fn greedy(&mut self, c: usize, from: usize, r0: (f32, f32), d: f32) -> (usize, u32) {
+    ///
+    /// `need`: the score only matters if it exceeds this (a switch plan
+    /// must beat staying and the best switch so far). A step adds at most
+    /// `cnt[c][i]` (every target with an interval there; the weight is at
+    /// most 1), so once the score plus the remaining steps' counts cannot
+    /// exceed `need` the scan stops and returns the partial score, which
+    /// does not exceed it either: the same decision, fewer lookups.
+    fn greedy(
+        &mut self,
+        c: usize,
+        from: usize,
+        r0: (f32, f32),
+        d: f32,
+        need: Option<u32>,
+    ) -> (usize, u32) {
         let mut r = r0;
         let mut score = 0;
         let n = self.st.n;
+        let h = self.st.h;
+        let mut rest: u32 = self.st.cnt[c][from.min(h)..h]
+            .iter()
+            .map(|&v| u32::from(v))
+            .sum();
         // Only slot 0's sub-intervals are kept (the plan); a switch slot's
         // greedy is only scored.
-        for i in from..self.st.h {
+        for i in from..h {
+            if need.is_some_and(|t| score + rest <= t) {
+                return (i, score);
+            }
+            rest -= u32::from(self.st.cnt[c][i]);
             let win = ((r.0 - d).max(0.0), (r.1 + d).min(1.0));
             let prev = 0.5 * (r.0 + r.1);
             let so = self.standoff(c, i);
@@ -836,7 +859,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         self.lookup_intervals();
         let d = self.reach(mtr);
         // Stay plan (slot 0).
-        let (k0, score0) = self.greedy(0, 0, (x0, x0), d);
+        let (k0, score0) = self.greedy(0, 0, (x0, x0), d, None);
         // Switch plans.
         let mut best_switch: Option<(usize, u32, Neighbour)> = None;
         for c in 1..self.st.n_slots {
@@ -865,7 +888,9 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 .chain(&self.st.cnt[c][arrive..self.st.h])
                 .map(|&v| u32::from(v))
                 .sum();
-            if ub <= score0 + 1 {
+            // The plan must beat staying and the best switch so far.
+            let need = best_switch.map_or(score0 + 1, |b| b.1.max(score0 + 1));
+            if ub <= need {
                 continue;
             }
             let mut score = 0;
@@ -879,7 +904,13 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 score += libm::roundf(self.count_at(i, xi) as f32 * w) as u32;
             }
             if arrive < self.st.h {
-                let (_, s) = self.greedy(c, arrive, (nb.b, nb.b), self.reach(nb.mtr));
+                let (_, s) = self.greedy(
+                    c,
+                    arrive,
+                    (nb.b, nb.b),
+                    self.reach(nb.mtr),
+                    need.checked_sub(score),
+                );
                 score += s;
             }
             if score > score0 + 1 && best_switch.is_none_or(|b| score > b.1) {
