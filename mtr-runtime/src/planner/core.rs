@@ -762,8 +762,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     }
 
     /// Greedy sub-interval choice for slot `c` over steps `from..h`,
-    /// starting from the reachable range `r0`. Writes `sub[c][from..k]` and
-    /// returns `(k, score)` (k = end of the feasible prefix).
+    /// starting from the reachable range `r0`. For slot 0 writes
+    /// `sub[from..k]`; returns `(k, score)` (k = end of the feasible prefix).
     ///
     /// `need`: the score only matters if it exceeds this (a switch plan
     /// must beat staying and the best switch so far). A step adds at most

@@ -299,7 +299,8 @@ macro_rules! accessors {
 }
 
 /// The MTR camera planner with all memory inline. `N`: most targets incl.
-/// ghosts; `H`: most steps.
+/// ghosts, at most [`MAX_CAPACITY`] (checked at compile time: the per-step
+/// target counts are 16-bit); `H`: most steps.
 #[derive(Clone, Debug)]
 pub struct Planner<'m, const N: usize, const H: usize> {
     st: State<'m, H>,
@@ -310,6 +311,7 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
     /// A planner for `map` with the camera at `start`. Non-finite numbers in
     /// the configuration are replaced by the defaults.
     pub fn new(map: MtrMap<'m>, cfg: PlannerConfig, start: CameraPose) -> Self {
+        const { assert!(N <= MAX_CAPACITY, "Planner<N, H>: N above MAX_CAPACITY") };
         Planner {
             st: State::new(map, cfg, start),
             store: Store::new(),
