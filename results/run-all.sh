@@ -3,7 +3,7 @@
 # The cameras are run in two groups that face the same flocks: those that do
 # not search (reactive, var, mtr-nosearch, oracle: the "-rest" folders) and
 # those that do (mtr-noghost, mtr, upper: the "-search" folders); --combine
-# joins them. About 4 hours of both cores of a 2-core machine without the IO
+# joins them. About 6 hours of both cores of a 2-core machine without the IO
 # cameras at the paper protocol (the first IO line alone is about 1.2
 # core-hours). Visibility numbers depend on the seed only; timings depend on
 # the machine's load.
@@ -43,7 +43,26 @@ $M experiment fig8b --combine results/fig8b-rest-8x4000/fig8b.csv --combine resu
 $M experiment fig8b --cameras io-25 --runs 8 --steps 4000 --out results/fig8b-io
 $M experiment fig8b --combine results/fig8b-8x4000/fig8b.csv --combine results/fig8b-io/fig8b.csv --out results/fig8b-paired
 $M experiment fig6 --cameras io-25,io-50 --runs 8 --steps 4000 --out results/fig6-io-8x4000
+# Fig. 8a at the paper protocol, in pieces (--targets runs some points of the
+# sweep on the very flocks of the whole sweep), joined with Fig. 6's
+# 50-target rows (the same flocks).
+# The oracle at 80-100 targets (about another hour) is taken from the
+# 8 x 4,000 runs further down.
+F8A=(--combine results/fig6-rest/fig6.csv --combine results/fig6-search/fig6.csv)
+for p in a:10,20,30,40 b:60,70 c:80,90,100; do
+  $M experiment fig8a --targets ${p#*:} --cameras $S --out results/fig8a-search-paper-${p%%:*}
+  F8A+=(--combine results/fig8a-search-paper-${p%%:*}/fig8a.csv)
+done
+for p in a:10,20,30,40 b:60,70; do
+  $M experiment fig8a --targets ${p#*:} --cameras oracle --out results/fig8a-rest-paper-o${p%%:*}
+  F8A+=(--combine results/fig8a-rest-paper-o${p%%:*}/fig8a.csv)
+done
+$M experiment fig8a --targets 10,20,30,40,60,70,80,90,100 --cameras reactive,var --out results/fig8a-rest-paper-rv
 $M experiment fig8a --cameras reactive,var,oracle --runs 8 --steps 4000 --out results/fig8a-rest-8x4000
+$M experiment fig8a --combine results/fig8a-rest-8x4000/fig8a.csv --cameras oracle --targets 80,90,100 --out results/fig8a-oracle-8x4000
+$M experiment fig8a "${F8A[@]}" --combine results/fig8a-rest-paper-rv/fig8a.csv \
+  --combine results/fig8a-oracle-8x4000/fig8a.csv \
+  --cameras reactive,var,mtr-noghost,mtr,upper,oracle --out results/fig8a-main
 $M experiment fig8a --cameras $S --runs 8 --steps 4000 --out results/fig8a-search-8x4000
 $M experiment fig8a --combine results/fig8a-rest-8x4000/fig8a.csv --combine results/fig8a-search-8x4000/fig8a.csv --out results/fig8a-8x4000
 $M experiment fig6 --cameras mtr,upper --runs 8 --steps 10000 --out results/fig6-standoff-8
