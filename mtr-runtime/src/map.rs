@@ -135,6 +135,14 @@ impl<'a> MtrMap<'a> {
     /// cell with the larger index along that axis (half-open cells).
     #[inline]
     pub fn cell_at(&self, p: [f32; 2]) -> Option<u32> {
+        self.cell_xy(p).map(|(c, r)| self.cell_index(c, r))
+    }
+
+    /// Column and row of the cell containing `p` (the cell of
+    /// [`Self::cell_at`], without the division to recover them from its
+    /// index); `None` where `cell_at` is `None`. [Unit: cells]
+    #[inline]
+    pub fn cell_xy(&self, p: [f32; 2]) -> Option<(u32, u32)> {
         let o = self.origin();
         let cs = self.cell_size();
         let fx = (p[0] - o[0]) / cs;
@@ -148,7 +156,13 @@ impl<'a> MtrMap<'a> {
         // In range, so the casts do not saturate; `min` guards rounding.
         let c = (fx as u32).min(w.saturating_sub(1));
         let r = (fy as u32).min(h.saturating_sub(1));
-        Some(r.saturating_mul(w).saturating_add(c))
+        Some((c, r))
+    }
+
+    /// Index of the cell in column `c`, row `r` (row-major). [Unit: cells]
+    #[inline]
+    pub fn cell_index(&self, c: u32, r: u32) -> u32 {
+        r.saturating_mul(self.width()).saturating_add(c)
     }
 
     /// World position of a cell's centre; `[NaN, NaN]` when out of range.

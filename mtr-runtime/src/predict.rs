@@ -36,14 +36,33 @@ fn free_at(map: &MtrMap, p: [f32; 2]) -> bool {
 
 /// One prediction step: returns the new position and velocity.
 pub fn advance(map: &MtrMap, p: [f32; 2], v: [f32; 2], dt: f32) -> ([f32; 2], [f32; 2]) {
+    let (p, v, _) = advance_tracked(map, p, map.cell_xy(p), v, dt);
+    (p, v)
+}
+
+/// [`advance`] for a caller that follows the target's cell along: `cp` is
+/// `map.cell_xy(p)`, and the third value is `map.cell_xy` of the new
+/// position (the same positions, velocities and cells as calling
+/// `advance` and `cell_xy`, with the lookups the step already made reused:
+/// a prediction over h steps needs about one cell lookup per step instead
+/// of three).
+pub fn advance_tracked(
+    map: &MtrMap,
+    p: [f32; 2],
+    cp: Option<(u32, u32)>,
+    v: [f32; 2],
+    dt: f32,
+) -> ([f32; 2], [f32; 2], Option<(u32, u32)>) {
     let mut v = v;
     let mut p = p;
     let cs = map.cell_size();
     let dx = v[0] * dt;
     let dy = v[1] * dt;
-    let len = libm::sqrtf(dx * dx + dy * dy);
-    if !(len > 0.0) || !(cs > 0.0) {
-        return (p, [0.0, 0.0]);
+    // `√(dx² + dy²) > 0` exactly when `dx² + dy² > 0` (NaN fails both), so
+    // the square root waits for the sub-steps that need it.
+    let len2 = dx * dx + dy * dy;
+    if !(len2 > 0.0) || !(cs > 0.0) {
+        return (p, [0.0, 0.0], cp);
     }
     // Fast path: a step of at most one cell per axis whose end cell is free
     // and, when it goes to a diagonal neighbour, whose two side cells are
@@ -51,16 +70,14 @@ pub fn advance(map: &MtrMap, p: [f32; 2], v: [f32; 2], dt: f32) -> ([f32; 2], [f
     // taken whole (the sub-steps would end at the same point up to rounding).
     if dx.abs() <= cs && dy.abs() <= cs {
         let q = [p[0] + dx, p[1] + dy];
-        if let (Some(cp), Some(cq)) = (map.cell_at(p), map.cell_at(q))
-            && map.is_free(cq)
+        if let (Some((px, py)), Some((qx, qy))) = (cp, map.cell_xy(q))
+            && map.is_free(map.cell_index(qx, qy))
+            && (px == qx || py == qy || (free_at(map, [q[0], p[1]]) && free_at(map, [p[0], q[1]])))
         {
-            let w = map.width();
-            let (px, py, qx, qy) = (cp % w, cp / w, cq % w, cq / w);
-            if px == qx || py == qy || (free_at(map, [q[0], p[1]]) && free_at(map, [p[0], q[1]])) {
-                return (q, v);
-            }
+            return (q, v, Some((qx, qy)));
         }
     }
+    let len = libm::sqrtf(len2);
     let subs = libm::ceilf(len / (0.5 * cs)).clamp(1.0, 16.0);
     let h = dt / subs;
     let mut k = 0.0;
@@ -80,8 +97,8 @@ pub fn advance(map: &MtrMap, p: [f32; 2], v: [f32; 2], dt: f32) -> ([f32; 2], [f
             p = qy;
             v = [0.0, v[1]];
         } else {
-            return (p, [0.0, 0.0]);
+            return (p, [0.0, 0.0], map.cell_xy(p));
         }
     }
-    (p, v)
+    (p, v, map.cell_xy(p))
 }

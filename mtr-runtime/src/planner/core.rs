@@ -18,7 +18,7 @@ use crate::chain::{Direction, solve_chain};
 use crate::ghost::{ghost_radius, place_ghosts};
 use crate::lp::{Lp, LpStatus};
 use crate::map::MtrMap;
-use crate::predict::{advance, clip_speed};
+use crate::predict::{advance, advance_tracked, clip_speed};
 use crate::route::Router;
 use core::f32::consts::TAU;
 
@@ -455,11 +455,10 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             .zip(self.w.next_pos.iter_mut());
         for ((&p0, &v0), (cells, next)) in targets.zip(out).take(self.st.n) {
             let (mut p, mut v) = (p0, v0);
+            let mut cp = self.map.cell_xy(p);
             for (i, cell) in cells.iter_mut().take(self.st.h).enumerate() {
-                let (np, nv) = advance(&self.map, p, v, dt);
-                p = np;
-                v = nv;
-                *cell = self.map.cell_at(p).unwrap_or(u32::MAX);
+                (p, v, cp) = advance_tracked(&self.map, p, cp, v, dt);
+                *cell = cp.map_or(u32::MAX, |(c, r)| self.map.cell_index(c, r));
                 if i == 0 {
                     *next = p;
                 }
