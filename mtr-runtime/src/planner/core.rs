@@ -599,9 +599,19 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         self.st.n_slots = 1;
         let mut score = [0u32; MAX_NEIGHBOURS];
         let probe = [self.st.h / 2, self.st.h - 1];
+        // A cell's entries come in increasing MTR id: past the largest
+        // neighbour id none can count.
+        let last = self.st.neigh[..self.st.n_neigh]
+            .iter()
+            .map(|nb| nb.mtr)
+            .max()
+            .unwrap_or(0);
         for k in 0..self.st.n {
             for &i in &probe {
                 for e in self.map.entries(self.w.cell(k, i)) {
+                    if e.mtr > last {
+                        break;
+                    }
                     if let Some(j) = self.st.neigh[..self.st.n_neigh]
                         .iter()
                         .position(|nb| nb.mtr == e.mtr)
@@ -680,12 +690,18 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         }
         self.st.group_foot = self.st.lin[0].f;
         self.st.group_tau = self.st.lin[0].tau;
+        // A cell's entries come in increasing MTR id (the format's delta
+        // coding makes it so): past the largest slot id none is a slot's.
+        let last = self.st.slot_mtr[..ns].iter().copied().max().unwrap_or(0);
         for k in 0..n {
             for i in 0..h {
                 let cell = self.w.cell(k, i);
                 let mut q = [f32::NAN; 2];
                 let mut seen = [false; SLOTS];
                 for e in self.map.entries(cell) {
+                    if e.mtr > last {
+                        break;
+                    }
                     for c in 0..ns {
                         if self.st.slot_mtr[c] == e.mtr {
                             if c == 0 {
@@ -839,14 +855,11 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         for k in 0..self.st.n {
             let cell = self.w.cell(k, i);
             let mut v = EMPTY;
-            let mut q = [f32::NAN; 2];
-            for e in self.map.entries(cell) {
-                if e.mtr == m {
-                    if q[0].is_nan() {
-                        q = self.map.cell_center(cell);
-                    }
-                    v = lin.clip(q, e.s, e.t, rf);
-                }
+            // Increasing MTR ids: the first id ≥ m ends the search.
+            if let Some(e) = self.map.entries(cell).find(|e| e.mtr >= m)
+                && e.mtr == m
+            {
+                v = lin.clip(self.map.cell_center(cell), e.s, e.t, rf);
             }
             self.w.ivs[k] = v;
         }
