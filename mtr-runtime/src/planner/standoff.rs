@@ -79,6 +79,61 @@ pub(crate) struct Standoff {
 }
 
 impl Standoff {
+    /// `true` only if `run · weight(u)`, as [`Self::weight`] computes it,
+    /// is below `best` for sure: a bin the scan can skip without computing
+    /// its weight (`false` means "compute it").
+    ///
+    /// From the same terms as the weight, without its divisions and square
+    /// roots. With `Q⊥ = σ⊥²·|g|²` and `Q∥ = σ∥²·|g|²` (the numerators
+    /// `weight` divides by `|g|²`): the cone term is
+    /// `w² = (|g|⁴ − 4Q∥)·tan²(α/2) / (5.76·Q⊥)` (0 where `|g|⁴ ≤ 4Q∥`,
+    /// inside the group), and the floor is `0.02 + 0.03·min(1, out)` with
+    /// `out² = |g|⁴ / (4Q∥)`; the weight is at most the larger. The
+    /// subtraction `|g|⁴ − 4Q∥` is given a slack of 10⁻⁵·|g|⁴, above what
+    /// rounding can make of it in either computation, and both comparisons
+    /// a 10⁻³ margin: the skipped bins are exactly those whose computed
+    /// score would also lose.
+    pub(crate) fn below(&self, u: f32, run: f32, best: f32) -> bool {
+        const MARGIN: f32 = 1.0 + 1e-3;
+        if self.tan_half <= 0.0 || self.grp.n < 2 || !(run > 0.0 && best > 0.0) {
+            return false;
+        }
+        let l = self.lin;
+        let x = [
+            l.p[0] + (u - l.f) * l.len * l.tau[0],
+            l.p[1] + (u - l.f) * l.len * l.tau[1],
+        ];
+        let (gx, gy) = (self.grp.c[0] - x[0], self.grp.c[1] - x[1]);
+        let d2 = gx * gx + gy * gy;
+        if !(d2 > 0.0) {
+            return false;
+        }
+        let [sxx, sxy, syy] = self.grp.cov;
+        let q_perp = sxx * gy * gy - 2.0 * sxy * gx * gy + syy * gx * gx;
+        let q_along = sxx * gx * gx + 2.0 * sxy * gx * gy + syy * gy * gy;
+        if !(q_perp > 0.0) {
+            return false;
+        }
+        let d4 = d2 * d2;
+        let r = run * MARGIN;
+        // The floor: below `best / run` when capped at 0.05 or, uncapped,
+        // when `0.03·out < best/run − 0.02`.
+        let rest = best - 0.02 * r;
+        let floor_below = 0.05 * r < best
+            || (rest > 0.0
+                && q_along > 0.0
+                && d4 * (0.03 * r) * (0.03 * r) < 4.0 * q_along * rest * rest);
+        if !floor_below {
+            return false;
+        }
+        let depth = d4 - 4.0 * q_along + 1e-5 * d4;
+        if !(depth > 0.0) {
+            return true;
+        }
+        let t2 = self.tan_half * self.tan_half;
+        r * r * depth * t2 < best * best * 5.76 * q_perp
+    }
+
     /// Share (0..1] of the group's width that fits in the view cone from the
     /// path point `x` at parameter `u`. The group is taken as the ellipse of
     /// half-axes `R∥ = 2σ∥` along the line of sight and `R⊥ = 2σ⊥` across it
@@ -145,5 +200,89 @@ impl Standoff {
         };
         let floor = 0.02 + 0.03 * out;
         w.max(floor)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! `Standoff::below` against the weight itself: whenever it says a bin
+    //! may be skipped, `run · weight` as the scan computes it is below the
+    //! best score — on random paths and groups from round to needle-thin
+    //! (where the weight's subtraction cancels), with the best score placed
+    //! within a percent of the bin's own score to press on the margin.
+    use super::*;
+
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            self.0
+        }
+        fn f(&mut self) -> f32 {
+            (self.next() >> 40) as f32 / (1u64 << 24) as f32
+        }
+    }
+
+    #[test]
+    fn below_never_skips_a_bin_that_would_score_enough() {
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        let (mut skipped, mut near, mut inside) = (0u32, 0u32, 0u32);
+        for case in 0..400_000 {
+            let a = core::f32::consts::TAU * rng.f();
+            let lin = Lin {
+                f: rng.f(),
+                p: [100.0 * rng.f(), 100.0 * rng.f()],
+                tau: [libm::cosf(a), libm::sinf(a)],
+                len: 10.0 + 300.0 * rng.f(),
+            };
+            // Variances along two axes, from equal to 10⁻⁴ apart.
+            let (big, thin) = (0.5 + 40.0 * rng.f(), 10f32.powf(-4.0 * rng.f()));
+            let b = core::f32::consts::TAU * rng.f();
+            let (c, s) = (libm::cosf(b), libm::sinf(b));
+            let (l1, l2) = (big, big * thin);
+            let cov = [
+                l1 * c * c + l2 * s * s,
+                (l1 - l2) * c * s,
+                l1 * s * s + l2 * c * c,
+            ];
+            let so = Standoff {
+                lin,
+                grp: Group {
+                    c: [
+                        lin.p[0] + 30.0 * (rng.f() - 0.5),
+                        lin.p[1] + 30.0 * (rng.f() - 0.5),
+                    ],
+                    cov,
+                    n: 2 + (rng.next() % 50) as u32,
+                },
+                tan_half: 0.1 + 2.0 * rng.f(),
+            };
+            let u = rng.f();
+            let run = (1 + rng.next() % 100) as f32;
+            let score = run * so.weight(u);
+            // Mostly just around the bin's own score, sometimes anywhere.
+            let best = if case % 4 == 0 {
+                run * rng.f()
+            } else {
+                score * (1.0 + 0.02 * (rng.f() - 0.5))
+            };
+            if so.below(u, run, best) {
+                assert!(
+                    score < best,
+                    "case {case}: skipped a bin scoring {score} against {best} ({so:?}, u {u}, run {run})"
+                );
+                skipped += 1;
+                near += u32::from(best < score * 1.01);
+                inside += u32::from(score < 0.05 * run);
+            }
+        }
+        // The test must have skipped, close to the margin, and where the
+        // weight is its floor (in or next to the group).
+        assert!(
+            skipped > 10_000 && near > 5_000 && inside > 1_000,
+            "{skipped} {near} {inside}"
+        );
     }
 }

@@ -145,7 +145,7 @@ pub(crate) fn best_bin(
             if bb.1 >= top {
                 break;
             }
-            if (run as f32) < bb.1 {
+            if (run as f32) < bb.1 || so.below(centre(j), run as f32, bb.1) {
                 continue;
             }
         }
