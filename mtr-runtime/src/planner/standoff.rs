@@ -134,6 +134,48 @@ impl Standoff {
         r * r * depth * t2 < best * best * 5.76 * q_perp
     }
 
+    /// `true` only if [`Self::weight`]`(u) ≥ level` for sure (`level` ≤
+    /// 0.9): the other side of [`Self::below`], from the same terms with
+    /// the slack and margin turned the other way, so the sub-interval's
+    /// cut walk only computes the weights near where it stops.
+    pub(crate) fn at_least(&self, u: f32, level: f32) -> bool {
+        const MARGIN: f32 = 1.0 + 1e-3;
+        if self.tan_half <= 0.0 || self.grp.n < 2 {
+            return level <= 1.0;
+        }
+        if !(level <= 0.9) {
+            return false;
+        }
+        let l = self.lin;
+        let x = [
+            l.p[0] + (u - l.f) * l.len * l.tau[0],
+            l.p[1] + (u - l.f) * l.len * l.tau[1],
+        ];
+        let (gx, gy) = (self.grp.c[0] - x[0], self.grp.c[1] - x[1]);
+        let d2 = gx * gx + gy * gy;
+        if !(d2 > 0.0) {
+            return false;
+        }
+        let [sxx, sxy, syy] = self.grp.cov;
+        let q_perp = sxx * gy * gy - 2.0 * sxy * gx * gy + syy * gx * gx;
+        let q_along = sxx * gx * gx + 2.0 * sxy * gx * gy + syy * gy * gy;
+        if !(q_perp > 0.0) {
+            return false;
+        }
+        let d4 = d2 * d2;
+        let v = level * MARGIN;
+        // The floor alone: at least 0.02, and 0.02 + 0.03·min(1, out).
+        let rest = v - 0.02;
+        if rest <= 0.0
+            || (q_along > 0.0 && rest <= 0.03 && d4 * 0.03 * 0.03 >= 4.0 * q_along * rest * rest)
+        {
+            return true;
+        }
+        let depth = d4 - 4.0 * q_along - 1e-5 * d4;
+        let t2 = self.tan_half * self.tan_half;
+        depth > 0.0 && depth * t2 >= v * v * 5.76 * q_perp
+    }
+
     /// Share (0..1] of the group's width that fits in the view cone from the
     /// path point `x` at parameter `u`. The group is taken as the ellipse of
     /// half-axes `R∥ = 2σ∥` along the line of sight and `R⊥ = 2σ⊥` across it
@@ -205,9 +247,10 @@ impl Standoff {
 
 #[cfg(test)]
 mod tests {
-    //! `Standoff::below` against the weight itself: whenever it says a bin
-    //! may be skipped, `run · weight` as the scan computes it is below the
-    //! best score — on random paths and groups from round to needle-thin
+    //! `Standoff::below` and `Standoff::at_least` against the weight itself:
+    //! whenever `below` says a bin may be skipped, `run · weight` as the scan
+    //! computes it is below the best score, and whenever `at_least` says the
+    //! weight reaches a level, it does — on random paths and groups from round to needle-thin
     //! (where the weight's subtraction cancels), with the best score placed
     //! within a percent of the bin's own score to press on the margin.
     use super::*;
@@ -226,9 +269,9 @@ mod tests {
     }
 
     #[test]
-    fn below_never_skips_a_bin_that_would_score_enough() {
+    fn below_and_at_least_agree_with_the_weight() {
         let mut rng = Rng(0x2545_f491_4f6c_dd1d);
-        let (mut skipped, mut near, mut inside) = (0u32, 0u32, 0u32);
+        let (mut skipped, mut near, mut inside, mut sure) = (0u32, 0u32, 0u32, 0u32);
         for case in 0..400_000 {
             let a = core::f32::consts::TAU * rng.f();
             let lin = Lin {
@@ -268,6 +311,20 @@ mod tests {
             } else {
                 score * (1.0 + 0.02 * (rng.f() - 0.5))
             };
+            let w = so.weight(u);
+            let level = if case % 3 == 0 {
+                0.9 * w
+            } else {
+                w * (1.0 + 0.02 * (rng.f() - 0.5))
+            }
+            .min(0.9);
+            if so.at_least(u, level) {
+                assert!(
+                    w >= level,
+                    "case {case}: weight {w} below {level} ({so:?}, u {u})"
+                );
+                sure += 1;
+            }
             if so.below(u, run, best) {
                 assert!(
                     score < best,
@@ -278,6 +335,7 @@ mod tests {
                 inside += u32::from(score < 0.05 * run);
             }
         }
+        assert!(sure > 50_000, "{sure}");
         // The test must have skipped, close to the margin, and where the
         // weight is its floor (in or next to the group).
         assert!(

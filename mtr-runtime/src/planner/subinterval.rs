@@ -43,16 +43,20 @@ pub(crate) fn best_subinterval(
             t = t.min(z);
         }
     }
-    if w < 1.0 || so.weight(s) < 0.9 * w || so.weight(t) < 0.9 * w {
+    // The weight against 0.9× the chosen centre's, computed only where the
+    // division-free test cannot tell (`Standoff::at_least`).
+    let floor = 0.9 * w;
+    let holds = |u: f32| so.at_least(u, floor) || so.weight(u) >= floor;
+    let falls = |u: f32| !so.at_least(u, floor) && so.weight(u) < floor;
+    if w < 1.0 || falls(s) || falls(t) {
         // Walk out from the chosen centre, one bin at a time, while the
         // weight stays within 0.9 of it (≤ BINS evaluations per side).
-        let floor = 0.9 * w;
         let mut lo = c;
-        while lo - 1.0 / b >= s && so.weight(lo - 1.0 / b) >= floor {
+        while lo - 1.0 / b >= s && holds(lo - 1.0 / b) {
             lo -= 1.0 / b;
         }
         let mut hi = c;
-        while hi + 1.0 / b <= t && so.weight(hi + 1.0 / b) >= floor {
+        while hi + 1.0 / b <= t && holds(hi + 1.0 / b) {
             hi += 1.0 / b;
         }
         s = if lo - 1.0 / b < s { s } else { lo };
