@@ -592,35 +592,14 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         }
     }
 
-    /// Pick the slots: the current MTR, then the neighbours most entered by
-    /// the predicted targets at steps h/2 and h.
-    fn choose_slots(&mut self, mtr: u32) {
+    /// Pick the slots from `score` (entries per neighbour at the probe
+    /// steps): the current MTR, then the neighbours most entered by the
+    /// predicted targets at steps h/2 and h (ties: the first neighbour).
+    /// Returns, per slot, the neighbour it is (`MAX_NEIGHBOURS` for slot 0).
+    fn choose_slots(&mut self, mtr: u32, mut score: [u32; MAX_NEIGHBOURS]) -> [usize; SLOTS] {
         self.st.slot_mtr[0] = mtr;
         self.st.n_slots = 1;
-        let mut score = [0u32; MAX_NEIGHBOURS];
-        let probe = [self.st.h / 2, self.st.h - 1];
-        // A cell's entries come in increasing MTR id: past the largest
-        // neighbour id none can count.
-        let last = self.st.neigh[..self.st.n_neigh]
-            .iter()
-            .map(|nb| nb.mtr)
-            .max()
-            .unwrap_or(0);
-        for k in 0..self.st.n {
-            for &i in &probe {
-                for e in self.map.entries(self.w.cell(k, i)) {
-                    if e.mtr > last {
-                        break;
-                    }
-                    if let Some(j) = self.st.neigh[..self.st.n_neigh]
-                        .iter()
-                        .position(|nb| nb.mtr == e.mtr)
-                    {
-                        score[j] += 1;
-                    }
-                }
-            }
-        }
+        let mut of = [MAX_NEIGHBOURS; SLOTS];
         for _ in 1..SLOTS {
             let mut best: Option<usize> = None;
             for j in 0..self.st.n_neigh {
@@ -631,11 +610,68 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             let Some(b) = best else { break };
             score[b] = 0;
             self.st.slot_mtr[self.st.n_slots] = self.st.neigh[b].mtr;
+            of[self.st.n_slots] = b;
             self.st.n_slots += 1;
         }
+        of
     }
 
-    /// The n·h lookups: intervals of every target at every step per slot.
+    /// Slot `c`'s path linearised at the foot of `c0` (see
+    /// [`Core::lookup_intervals`]), and its counts cleared.
+    fn linearise(&mut self, c: usize, c0: [f32; 2]) {
+        let m = self.st.slot_mtr[c];
+        let len = self.map.path_length(m);
+        let f = self.map.path_param(m, c0);
+        let p = self.map.path_point(m, f);
+        let eps = if len > 0.0 {
+            (self.map.cell_size() / len).min(0.5)
+        } else {
+            0.5
+        };
+        let a = self.map.path_point(m, f - eps);
+        let b = self.map.path_point(m, f + eps);
+        let (tx, ty) = (b[0] - a[0], b[1] - a[1]);
+        let tl = libm::sqrtf(tx * tx + ty * ty);
+        let tau = if tl > 0.0 {
+            [tx / tl, ty / tl]
+        } else {
+            [1.0, 0.0]
+        };
+        self.st.lin[c] = Lin {
+            f,
+            p,
+            tau,
+            len: if len > 0.0 { len } else { 1.0 },
+        };
+        let h = self.st.h;
+        self.st.cnt[c][..h].fill(0);
+    }
+
+    /// Slot 0's interval of target `k` at step `i` from entry `(s, t)` of
+    /// `cell`, range-clipped; counts the target once per step. `q` caches
+    /// the cell's centre.
+    fn put_slot0(&mut self, k: usize, i: usize, cell: u32, q: &mut [f32; 2], s: f32, t: f32) {
+        if q[0].is_nan() {
+            *q = self.map.cell_center(cell);
+        }
+        let v = self.st.lin[0].clip(*q, s, t, self.st.cfg.view.r_far);
+        let slot = &mut self.w.iv0[i * self.w.cap + k];
+        if slot[0] > slot[1] {
+            self.st.cnt[0][i] += 1;
+        }
+        *slot = v;
+    }
+
+    /// The slots and the n·h lookups: intervals of every target at every
+    /// step per slot, each cell's entries read once.
+    ///
+    /// The slots are chosen from the probe steps h/2 and h (see
+    /// [`Core::choose_slots`]), so those two steps are looked up first —
+    /// filling slot 0's table and counting, per neighbour, the entries (for
+    /// the choice) and the targets with one (the switch slots' counts) —
+    /// then the slots are chosen and the other steps looked up against
+    /// them. A cell's entries come in increasing MTR id (the format's delta
+    /// coding makes it so), so each read stops past the largest id wanted.
     ///
     /// Range clipping: an MTR interval only says "in line of sight"; in an
     /// open room it is the whole path, although most of it is beyond
@@ -647,8 +683,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// `e = |(q − P) × τ|`, and the clip is `f ± 0.9·√(r_far² − e²) / |π|`.
     /// If the clip empties the interval (a bad linearisation on a bent
     /// path) the unclipped interval is kept. O(1) per entry.
-    fn lookup_intervals(&mut self) {
-        let (n, h, ns) = (self.st.n, self.st.h, self.st.n_slots);
+    fn lookup_intervals(&mut self, mtr: u32) {
+        let (n, h) = (self.st.n, self.st.h);
         if self.st.cfg.standoff {
             self.group_stats();
         }
@@ -657,44 +693,60 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             c0[0] += self.w.pos[k][0] / n as f32;
             c0[1] += self.w.pos[k][1] / n as f32;
         }
-        let rf = self.st.cfg.view.r_far;
-        for c in 0..ns {
-            let m = self.st.slot_mtr[c];
-            let len = self.map.path_length(m);
-            let f = self.map.path_param(m, c0);
-            let p = self.map.path_point(m, f);
-            let eps = if len > 0.0 {
-                (self.map.cell_size() / len).min(0.5)
-            } else {
-                0.5
-            };
-            let a = self.map.path_point(m, f - eps);
-            let b = self.map.path_point(m, f + eps);
-            let (tx, ty) = (b[0] - a[0], b[1] - a[1]);
-            let tl = libm::sqrtf(tx * tx + ty * ty);
-            let tau = if tl > 0.0 {
-                [tx / tl, ty / tl]
-            } else {
-                [1.0, 0.0]
-            };
-            self.st.lin[c] = Lin {
-                f,
-                p,
-                tau,
-                len: if len > 0.0 { len } else { 1.0 },
-            };
-            self.st.cnt[c][..h].fill(0);
-        }
+        self.st.slot_mtr[0] = mtr;
+        self.linearise(0, c0);
         for i in 0..h {
             self.w.iv0_row_mut(i, n).fill(EMPTY);
         }
         self.st.group_foot = self.st.lin[0].f;
         self.st.group_tau = self.st.lin[0].tau;
-        // A cell's entries come in increasing MTR id (the format's delta
-        // coding makes it so): past the largest slot id none is a slot's.
+        let probe = [h / 2, h - 1];
+        let nn = self.st.n_neigh;
+        let last = self.st.neigh[..nn]
+            .iter()
+            .map(|nb| nb.mtr)
+            .fold(mtr, u32::max);
+        let mut score = [0u32; MAX_NEIGHBOURS];
+        let mut targets = [[0u16; MAX_NEIGHBOURS]; 2];
+        for k in 0..n {
+            for (p, &i) in probe.iter().enumerate() {
+                // h ≤ 2: both probes are one step, looked up once and
+                // scored twice (as two probes).
+                let again = p == 1 && probe[0] == i;
+                let cell = self.w.cell(k, i);
+                let mut q = [f32::NAN; 2];
+                let mut seen = 0u32;
+                for e in self.map.entries(cell) {
+                    if e.mtr > last {
+                        break;
+                    }
+                    if e.mtr == mtr && !again {
+                        self.put_slot0(k, i, cell, &mut q, e.s, e.t);
+                    }
+                    if let Some(j) = self.st.neigh[..nn].iter().position(|nb| nb.mtr == e.mtr) {
+                        score[j] += 1;
+                        if seen & (1 << j) == 0 {
+                            seen |= 1 << j;
+                            targets[p][j] += 1;
+                        }
+                    }
+                }
+            }
+        }
+        let of = self.choose_slots(mtr, score);
+        let ns = self.st.n_slots;
+        for c in 1..ns {
+            self.linearise(c, c0);
+            for (p, &i) in probe.iter().enumerate() {
+                self.st.cnt[c][i] = targets[p][of[c]];
+            }
+        }
         let last = self.st.slot_mtr[..ns].iter().copied().max().unwrap_or(0);
         for k in 0..n {
             for i in 0..h {
+                if i == probe[0] || i == probe[1] {
+                    continue;
+                }
                 let cell = self.w.cell(k, i);
                 let mut q = [f32::NAN; 2];
                 let mut seen = [false; SLOTS];
@@ -705,15 +757,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                     for c in 0..ns {
                         if self.st.slot_mtr[c] == e.mtr {
                             if c == 0 {
-                                if q[0].is_nan() {
-                                    q = self.map.cell_center(cell);
-                                }
-                                let v = self.st.lin[0].clip(q, e.s, e.t, rf);
-                                let slot = &mut self.w.iv0[i * self.w.cap + k];
-                                if slot[0] > slot[1] {
-                                    self.st.cnt[c][i] += 1;
-                                }
-                                *slot = v;
+                                self.put_slot0(k, i, cell, &mut q, e.s, e.t);
                             } else if !seen[c] {
                                 // One count per target, as for slot 0.
                                 self.st.cnt[c][i] += 1;
@@ -867,8 +911,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
 
     fn follow(&mut self, mtr: u32, x0: f32, status: &mut Status) -> u32 {
         self.refresh_neighbours(mtr);
-        self.choose_slots(mtr);
-        self.lookup_intervals();
+        self.lookup_intervals(mtr);
         let d = self.reach(mtr);
         // Stay plan (slot 0).
         let (k0, score0) = self.greedy(0, 0, (x0, x0), d, None);
