@@ -70,9 +70,14 @@ pub fn advance_tracked(
     // taken whole (the sub-steps would end at the same point up to rounding).
     if dx.abs() <= cs && dy.abs() <= cs {
         let q = [p[0] + dx, p[1] + dy];
+        // A cell's column depends on x alone and its row on y alone, so the
+        // side cells of a diagonal step, those of `(q.x, p.y)` and
+        // `(p.x, q.y)`, are `(qx, py)` and `(px, qy)`.
         if let (Some((px, py)), Some((qx, qy))) = (cp, map.cell_xy(q))
             && map.is_free(map.cell_index(qx, qy))
-            && (px == qx || py == qy || (free_at(map, [q[0], p[1]]) && free_at(map, [p[0], q[1]])))
+            && (px == qx
+                || py == qy
+                || (map.is_free(map.cell_index(qx, py)) && map.is_free(map.cell_index(px, qy))))
         {
             return (q, v, Some((qx, qy)));
         }
