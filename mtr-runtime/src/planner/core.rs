@@ -779,6 +779,9 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 let cell = self.w.cell(k, i);
                 if cell != u32::MAX {
                     let q = self.map.cell_center(cell);
+                    // Kept for the second pass (`ivs` is free until the
+                    // switch slots' lookups).
+                    self.w.ivs[k] = q;
                     sx += q[0];
                     sy += q[1];
                     m += 1;
@@ -791,7 +794,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 for k in 0..self.st.n {
                     let cell = self.w.cell(k, i);
                     if cell != u32::MAX {
-                        let q = self.map.cell_center(cell);
+                        let q = self.w.ivs[k];
                         let (dx, dy) = (q[0] - c[0], q[1] - c[1]);
                         xx += dx * dx;
                         xy += dx * dy;
