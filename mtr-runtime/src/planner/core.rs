@@ -11,7 +11,7 @@ use super::search::{
     Belief, MtrSet, SEARCH_AFTER, SEARCH_MTRS, SEARCH_STALL, SearchInfo, SearchScratch,
 };
 use super::standoff::{GROUP0, Group, LIN0, Lin, Standoff};
-use super::subinterval::best_subinterval;
+use super::subinterval::{best_subinterval, round_count};
 use super::{BINS, MAX_NEIGHBOURS, PlannerConfig, SLOTS, Status, StepOutput, TargetObs};
 use crate::camera::{CameraPose, sees, wrap_angle};
 use crate::chain::{Direction, solve_chain};
@@ -959,7 +959,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 // travel counts made every switch beat a stand-off stay plan,
                 // and the camera shuttled between two meeting points).
                 let w = self.standoff(0, i).weight(xi);
-                score += libm::roundf(self.count_at(i, xi) as f32 * w) as u32;
+                score += round_count(self.count_at(i, xi) as f32 * w);
             }
             if arrive < self.st.h {
                 let (_, s) = self.greedy(

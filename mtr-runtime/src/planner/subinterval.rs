@@ -62,8 +62,23 @@ pub(crate) fn best_subinterval(
         s = if lo - 1.0 / b < s { s } else { lo };
         t = if hi + 1.0 / b > t { t } else { hi };
     }
-    let cnt = libm::roundf(score).max(1.0) as u32;
+    let cnt = round_count(score).max(1);
     Some((s.max(wlo), t.min(whi), cnt, (s, t)))
+}
+
+/// `roundf(x) as u32` (half away from zero; NaN and negatives 0,
+/// saturating) for a weighted count, without the library call: below 2²³
+/// the fraction `x − ⌊x⌋` is exact in `f32`, above it `x` is an integer.
+pub(crate) fn round_count(x: f32) -> u32 {
+    if !(x >= 0.0) {
+        return 0;
+    }
+    let t = x as u32;
+    if x - t as f32 >= 0.5 {
+        t.saturating_add(1)
+    } else {
+        t
+    }
 }
 
 /// The winning bin of [`best_subinterval`] inside window `win`: `(index,
@@ -238,6 +253,44 @@ mod tests {
                 1 => (self.next() % (BINS as u64 + 1)) as f32 / b,
                 _ => self.f(),
             }
+        }
+    }
+
+    #[test]
+    fn round_count_is_roundf() {
+        let mut rng = Rng(0x1234_5678_9abc_def0);
+        let mut xs: Vec<f32> = std::vec![
+            0.0,
+            -0.0,
+            0.5,
+            1.5,
+            2.5,
+            0.49999997,
+            0.50000006,
+            8388607.5,
+            8388608.0,
+            16777217.0,
+            4294967040.0,
+            4294967296.0,
+            1e30,
+            f32::INFINITY,
+            -1.0,
+            f32::NAN,
+            f32::MIN_POSITIVE,
+        ];
+        for _ in 0..200_000 {
+            let bits = rng.next() as u32;
+            let x = f32::from_bits(bits);
+            xs.push(x);
+            xs.push(((rng.next() % 4000) as f32 + 0.5) * 0.25);
+        }
+        for x in xs {
+            assert_eq!(
+                round_count(x),
+                libm::roundf(x) as u32,
+                "{x:e} ({:#x})",
+                x.to_bits()
+            );
         }
     }
 
