@@ -118,6 +118,8 @@ pub mod memory;
 pub mod search;
 mod standoff;
 mod subinterval;
+#[cfg(test)]
+mod test_rng;
 
 use self::core::{Core, State};
 pub use self::memory::{BufError, MAX_CAPACITY, MAX_HORIZON, PlannerLayout};

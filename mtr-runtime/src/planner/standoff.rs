@@ -78,7 +78,39 @@ pub(crate) struct Standoff {
     pub(crate) tan_half: f32,
 }
 
+/// The stand-off weight's terms at one path point `x`, with `g = c − x`
+/// the offset to the group's centroid.
+#[derive(Clone, Copy, Debug)]
+struct Terms {
+    /// `|g|²`. [Unit: world units²]
+    d2: f32,
+    /// `|g|²·σ⊥²`, the group's variance across the line of sight times
+    /// `|g|²`. [Unit: world units⁴]
+    q_perp: f32,
+    /// `|g|²·σ∥²`, along the line of sight. [Unit: world units⁴]
+    q_along: f32,
+}
+
 impl Standoff {
+    /// The weight's terms at path parameter `u` (see [`Terms`]), one
+    /// expression for every test of the weight so they all round alike.
+    fn terms(&self, u: f32) -> Terms {
+        let l = self.lin;
+        let x = [
+            l.p[0] + (u - l.f) * l.len * l.tau[0],
+            l.p[1] + (u - l.f) * l.len * l.tau[1],
+        ];
+        let (gx, gy) = (self.grp.c[0] - x[0], self.grp.c[1] - x[1]);
+        let [sxx, sxy, syy] = self.grp.cov;
+        // σ⊥² = n⊥ᵀ Σ n⊥ with n⊥ = (−gy, gx)/|g|; σ∥² with (gx, gy)/|g|:
+        // these are the numerators, |g|²·σ².
+        Terms {
+            d2: gx * gx + gy * gy,
+            q_perp: sxx * gy * gy - 2.0 * sxy * gx * gy + syy * gx * gx,
+            q_along: sxx * gx * gx + 2.0 * sxy * gx * gy + syy * gy * gy,
+        }
+    }
+
     /// `true` only if `run · weight(u)`, as [`Self::weight`] computes it,
     /// is below `best` for sure: a bin the scan can skip without computing
     /// its weight (`false` means "compute it").
@@ -98,20 +130,12 @@ impl Standoff {
         if self.tan_half <= 0.0 || self.grp.n < 2 || !(run > 0.0 && best > 0.0) {
             return false;
         }
-        let l = self.lin;
-        let x = [
-            l.p[0] + (u - l.f) * l.len * l.tau[0],
-            l.p[1] + (u - l.f) * l.len * l.tau[1],
-        ];
-        let (gx, gy) = (self.grp.c[0] - x[0], self.grp.c[1] - x[1]);
-        let d2 = gx * gx + gy * gy;
-        if !(d2 > 0.0) {
-            return false;
-        }
-        let [sxx, sxy, syy] = self.grp.cov;
-        let q_perp = sxx * gy * gy - 2.0 * sxy * gx * gy + syy * gx * gx;
-        let q_along = sxx * gx * gx + 2.0 * sxy * gx * gy + syy * gy * gy;
-        if !(q_perp > 0.0) {
+        let Terms {
+            d2,
+            q_perp,
+            q_along,
+        } = self.terms(u);
+        if !(d2 > 0.0 && q_perp > 0.0) {
             return false;
         }
         let d4 = d2 * d2;
@@ -146,20 +170,12 @@ impl Standoff {
         if !(level <= 0.9) {
             return false;
         }
-        let l = self.lin;
-        let x = [
-            l.p[0] + (u - l.f) * l.len * l.tau[0],
-            l.p[1] + (u - l.f) * l.len * l.tau[1],
-        ];
-        let (gx, gy) = (self.grp.c[0] - x[0], self.grp.c[1] - x[1]);
-        let d2 = gx * gx + gy * gy;
-        if !(d2 > 0.0) {
-            return false;
-        }
-        let [sxx, sxy, syy] = self.grp.cov;
-        let q_perp = sxx * gy * gy - 2.0 * sxy * gx * gy + syy * gx * gx;
-        let q_along = sxx * gx * gx + 2.0 * sxy * gx * gy + syy * gy * gy;
-        if !(q_perp > 0.0) {
+        let Terms {
+            d2,
+            q_perp,
+            q_along,
+        } = self.terms(u);
+        if !(d2 > 0.0 && q_perp > 0.0) {
             return false;
         }
         let d4 = d2 * d2;
@@ -190,20 +206,14 @@ impl Standoff {
         if self.tan_half <= 0.0 || self.grp.n < 2 {
             return 1.0;
         }
-        let l = self.lin;
-        let x = [
-            l.p[0] + (u - l.f) * l.len * l.tau[0],
-            l.p[1] + (u - l.f) * l.len * l.tau[1],
-        ];
-        let (gx, gy) = (self.grp.c[0] - x[0], self.grp.c[1] - x[1]);
-        let d2 = gx * gx + gy * gy;
-        let [sxx, sxy, syy] = self.grp.cov;
-        // σ⊥² = n⊥ᵀ Σ n⊥ with n⊥ = (−gy, gx)/|g|; σ∥² with (gx, gy)/|g|.
+        let Terms {
+            d2,
+            q_perp,
+            q_along,
+        } = self.terms(u);
+        let [sxx, _, syy] = self.grp.cov;
         let (var_perp, var_along) = if d2 > 0.0 {
-            (
-                (sxx * gy * gy - 2.0 * sxy * gx * gy + syy * gx * gx) / d2,
-                (sxx * gx * gx + 2.0 * sxy * gx * gy + syy * gy * gy) / d2,
-            )
+            (q_perp / d2, q_along / d2)
         } else {
             (0.5 * (sxx + syy), 0.5 * (sxx + syy))
         };
@@ -253,20 +263,8 @@ mod tests {
     //! weight reaches a level, it does — on random paths and groups from round to needle-thin
     //! (where the weight's subtraction cancels), with the best score placed
     //! within a percent of the bin's own score to press on the margin.
+    use super::super::test_rng::Rng;
     use super::*;
-
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> u64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            self.0
-        }
-        fn f(&mut self) -> f32 {
-            (self.next() >> 40) as f32 / (1u64 << 24) as f32
-        }
-    }
 
     #[test]
     fn below_and_at_least_agree_with_the_weight() {

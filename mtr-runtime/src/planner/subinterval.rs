@@ -186,6 +186,7 @@ mod tests {
     //! stand-off, where every weight is 1).
     extern crate std;
     use super::super::standoff::{GROUP0, Group, LIN0, Lin, Standoff};
+    use super::super::test_rng::Rng;
     use super::*;
     use std::vec::Vec;
 
@@ -232,28 +233,6 @@ mod tests {
             }
         }
         Some(best.map(|(j, score, _, w)| (j, score, w)))
-    }
-
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> u64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            self.0
-        }
-        fn f(&mut self) -> f32 {
-            (self.next() >> 40) as f32 / (1u64 << 24) as f32
-        }
-        /// A path parameter, often exactly on a bin centre or a bin edge.
-        fn param(&mut self) -> f32 {
-            let b = BINS as f32;
-            match self.next() % 4 {
-                0 => ((self.next() % BINS as u64) as f32 + 0.5) / b,
-                1 => (self.next() % (BINS as u64 + 1)) as f32 / b,
-                _ => self.f(),
-            }
-        }
     }
 
     #[test]
