@@ -111,6 +111,23 @@ impl Standoff {
         }
     }
 
+    /// Whether the division-free tests may decide at a point with these
+    /// terms: every term a normal `f32` far inside its range (`|g|²` in
+    /// 10⁻¹⁵..10¹⁵, `Q⊥` in 10⁻³⁰..10³⁰, `Q∥` zero or of magnitude
+    /// 10⁻³⁰..10³⁰, `tan²(α/2)` in 10⁻³⁰..10³⁰), so that no product
+    /// in them overflows, none loses its precision to underflow, and the
+    /// margins cover the rounding. Elsewhere (a map drawn at a scale of
+    /// 10⁻¹⁰ or 10⁹ world units per cell, a group at a point) the weight
+    /// is computed.
+    fn safe(&self, d2: f32, q_perp: f32, q_along: f32) -> bool {
+        let t2 = self.tan_half * self.tan_half;
+        let a = q_along.abs();
+        (1e-15..=1e15).contains(&d2)
+            && (1e-30..=1e30).contains(&q_perp)
+            && (a == 0.0 || (1e-30..=1e30).contains(&a))
+            && (1e-30..=1e30).contains(&t2)
+    }
+
     /// `true` only if `run · weight(u)`, as [`Self::weight`] computes it,
     /// is below `best` for sure: a bin the scan can skip without computing
     /// its weight (`false` means "compute it").
@@ -135,7 +152,7 @@ impl Standoff {
             q_perp,
             q_along,
         } = self.terms(u);
-        if !(d2 > 0.0 && q_perp > 0.0) {
+        if !self.safe(d2, q_perp, q_along) {
             return false;
         }
         let d4 = d2 * d2;
@@ -175,7 +192,7 @@ impl Standoff {
             q_perp,
             q_along,
         } = self.terms(u);
-        if !(d2 > 0.0 && q_perp > 0.0) {
+        if !self.safe(d2, q_perp, q_along) {
             return false;
         }
         let d4 = d2 * d2;
@@ -260,9 +277,13 @@ mod tests {
     //! `Standoff::below` and `Standoff::at_least` against the weight itself:
     //! whenever `below` says a bin may be skipped, `run · weight` as the scan
     //! computes it is below the best score, and whenever `at_least` says the
-    //! weight reaches a level, it does — on random paths and groups from round to needle-thin
-    //! (where the weight's subtraction cancels), with the best score placed
-    //! within a percent of the bin's own score to press on the margin.
+    //! weight reaches a level, it does — on random paths and groups from
+    //! round to needle-thin (where the weight's subtraction cancels) and
+    //! onto a line, at the scale of a map in cells and at scales from
+    //! 10⁻¹⁴ to 10¹⁴ (where the terms overflow or underflow; regression: the
+    //! tests once skipped bins there that would have won), with the best
+    //! score placed within a percent of the bin's own score to press on the
+    //! margin.
     use super::super::test_rng::Rng;
     use super::*;
 
@@ -271,15 +292,29 @@ mod tests {
         let mut rng = Rng(0x2545_f491_4f6c_dd1d);
         let (mut skipped, mut near, mut inside, mut sure) = (0u32, 0u32, 0u32, 0u32);
         for case in 0..400_000 {
+            // Half the cases at the scale of a map in cells, half at any
+            // scale from 10⁻¹⁴ to 10¹⁴ world units per cell (where the
+            // terms overflow or underflow and the weight must be computed).
+            let k = if case % 2 == 0 {
+                1.0
+            } else {
+                10f32.powf(28.0 * rng.f() - 14.0)
+            };
             let a = core::f32::consts::TAU * rng.f();
             let lin = Lin {
                 f: rng.f(),
-                p: [100.0 * rng.f(), 100.0 * rng.f()],
+                p: [100.0 * k * rng.f(), 100.0 * k * rng.f()],
                 tau: [libm::cosf(a), libm::sinf(a)],
-                len: 10.0 + 300.0 * rng.f(),
+                len: k * (10.0 + 300.0 * rng.f()),
             };
-            // Variances along two axes, from equal to 10⁻⁴ apart.
-            let (big, thin) = (0.5 + 40.0 * rng.f(), 10f32.powf(-4.0 * rng.f()));
+            // Variances along two axes, from equal to 10⁻⁴ apart (and,
+            // now and then, a group on a line).
+            let thin = if case % 97 == 0 {
+                0.0
+            } else {
+                10f32.powf(-4.0 * rng.f())
+            };
+            let (big, thin) = (k * k * (0.5 + 40.0 * rng.f()), thin);
             let b = core::f32::consts::TAU * rng.f();
             let (c, s) = (libm::cosf(b), libm::sinf(b));
             let (l1, l2) = (big, big * thin);
@@ -292,13 +327,17 @@ mod tests {
                 lin,
                 grp: Group {
                     c: [
-                        lin.p[0] + 30.0 * (rng.f() - 0.5),
-                        lin.p[1] + 30.0 * (rng.f() - 0.5),
+                        lin.p[0] + 30.0 * k * (rng.f() - 0.5),
+                        lin.p[1] + 30.0 * k * (rng.f() - 0.5),
                     ],
                     cov,
                     n: 2 + (rng.next() % 50) as u32,
                 },
-                tan_half: 0.1 + 2.0 * rng.f(),
+                tan_half: if case % 2 == 0 {
+                    0.1 + 2.0 * rng.f()
+                } else {
+                    10f32.powf(8.0 * rng.f() - 4.0)
+                },
             };
             let u = rng.f();
             let run = (1 + rng.next() % 100) as f32;
@@ -321,16 +360,16 @@ mod tests {
                     w >= level,
                     "case {case}: weight {w} below {level} ({so:?}, u {u})"
                 );
-                sure += 1;
+                sure += u32::from(k == 1.0);
             }
             if so.below(u, run, best) {
                 assert!(
                     score < best,
                     "case {case}: skipped a bin scoring {score} against {best} ({so:?}, u {u}, run {run})"
                 );
-                skipped += 1;
-                near += u32::from(best < score * 1.01);
-                inside += u32::from(score < 0.05 * run);
+                skipped += u32::from(k == 1.0);
+                near += u32::from(k == 1.0 && best < score * 1.01);
+                inside += u32::from(k == 1.0 && score < 0.05 * run);
             }
         }
         assert!(sure > 50_000, "{sure}");

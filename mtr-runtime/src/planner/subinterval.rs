@@ -261,6 +261,8 @@ mod tests {
             let bits = rng.next() as u32;
             let x = f32::from_bits(bits);
             xs.push(x);
+            // Exact halves, where the rounding direction matters.
+            xs.push((rng.next() % (1 << 23)) as f32 + 0.5);
             xs.push(((rng.next() % 4000) as f32 + 0.5) * 0.25);
         }
         for x in xs {
