@@ -816,11 +816,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
 
     /// The stand-off weight for slot `c` at step `i`.
     fn standoff(&self, c: usize, i: usize) -> Standoff {
-        Standoff {
-            lin: self.st.lin[c],
-            grp: self.st.grp[i],
-            tan_half: self.st.tan_half,
-        }
+        Standoff::new(self.st.lin[c], self.st.grp[i], self.st.tan_half)
     }
 
     /// Greedy sub-interval choice for slot `c` over steps `from..h`,

@@ -76,6 +76,8 @@ pub(crate) struct Standoff {
     pub(crate) grp: Group,
     /// `tan(α/2)`, or 0 when the cone is wide enough for any group (α ≥ π).
     pub(crate) tan_half: f32,
+    /// The division-free tests may decide (see [`Standoff::new`]).
+    fast: bool,
 }
 
 /// The stand-off weight's terms at one path point `x`, with `g = c − x`
@@ -92,6 +94,23 @@ struct Terms {
 }
 
 impl Standoff {
+    /// The weight for the path linearised as `lin`, the group `grp` and
+    /// `tan(α/2)` (0: no stand-off).
+    pub(crate) fn new(lin: Lin, grp: Group, tan_half: f32) -> Standoff {
+        let [sxx, sxy, syy] = grp.cov;
+        let t2 = tan_half * tan_half;
+        let fast = (1e-30..=1e30).contains(&t2)
+            && (0.0..=1e14).contains(&sxx)
+            && (0.0..=1e14).contains(&syy)
+            && sxy.abs() <= 1e14;
+        Standoff {
+            lin,
+            grp,
+            tan_half,
+            fast,
+        }
+    }
+
     /// The weight's terms at path parameter `u` (see [`Terms`]), one
     /// expression for every test of the weight so they all round alike.
     fn terms(&self, u: f32) -> Terms {
@@ -112,20 +131,16 @@ impl Standoff {
     }
 
     /// Whether the division-free tests may decide at a point with these
-    /// terms: every term a normal `f32` far inside its range (`|g|²` in
-    /// 10⁻¹⁵..10¹⁵, `Q⊥` in 10⁻³⁰..10³⁰, `Q∥` zero or of magnitude
-    /// 10⁻³⁰..10³⁰, `tan²(α/2)` in 10⁻³⁰..10³⁰), so that no product
-    /// in them overflows, none loses its precision to underflow, and the
-    /// margins cover the rounding. Elsewhere (a map drawn at a scale of
-    /// 10⁻¹⁰ or 10⁹ world units per cell, a group at a point) the weight
-    /// is computed.
-    fn safe(&self, d2: f32, q_perp: f32, q_along: f32) -> bool {
-        let t2 = self.tan_half * self.tan_half;
-        let a = q_along.abs();
-        (1e-15..=1e15).contains(&d2)
-            && (1e-30..=1e30).contains(&q_perp)
-            && (a == 0.0 || (1e-30..=1e30).contains(&a))
-            && (1e-30..=1e30).contains(&t2)
+    /// terms: `|g|²` in 10⁻¹⁵..10¹⁵ and `Q⊥` at least 10⁻³⁰, for a group
+    /// whose variances are at most 10¹⁴ and a cone with `tan²(α/2)` in
+    /// 10⁻³⁰..10³⁰ (checked once, by [`Standoff::new`]). Then both `Q`
+    /// are at most 4·10²⁹, no product in the tests overflows, none that
+    /// decides loses its precision to underflow, and the margins cover the
+    /// rounding. Elsewhere (a map drawn at 10⁻¹⁰ or 10⁹ world units per
+    /// cell, a point at the centroid) the weight is computed.
+    #[inline]
+    fn safe(&self, d2: f32, q_perp: f32) -> bool {
+        self.fast && (1e-15..=1e15).contains(&d2) && q_perp >= 1e-30
     }
 
     /// `true` only if `run · weight(u)`, as [`Self::weight`] computes it,
@@ -152,7 +167,7 @@ impl Standoff {
             q_perp,
             q_along,
         } = self.terms(u);
-        if !self.safe(d2, q_perp, q_along) {
+        if !self.safe(d2, q_perp) {
             return false;
         }
         let d4 = d2 * d2;
@@ -192,7 +207,7 @@ impl Standoff {
             q_perp,
             q_along,
         } = self.terms(u);
-        if !self.safe(d2, q_perp, q_along) {
+        if !self.safe(d2, q_perp) {
             return false;
         }
         let d4 = d2 * d2;
@@ -323,9 +338,9 @@ mod tests {
                 (l1 - l2) * c * s,
                 l1 * s * s + l2 * c * c,
             ];
-            let so = Standoff {
+            let so = Standoff::new(
                 lin,
-                grp: Group {
+                Group {
                     c: [
                         lin.p[0] + 30.0 * k * (rng.f() - 0.5),
                         lin.p[1] + 30.0 * k * (rng.f() - 0.5),
@@ -333,12 +348,12 @@ mod tests {
                     cov,
                     n: 2 + (rng.next() % 50) as u32,
                 },
-                tan_half: if case % 2 == 0 {
+                if case % 2 == 0 {
                     0.1 + 2.0 * rng.f()
                 } else {
                     10f32.powf(8.0 * rng.f() - 4.0)
                 },
-            };
+            );
             let u = rng.f();
             let run = (1 + rng.next() % 100) as f32;
             let score = run * so.weight(u);

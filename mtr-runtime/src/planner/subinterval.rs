@@ -302,11 +302,7 @@ mod tests {
                 0.5 * (win.0 + win.1)
             };
             let so = if case % 2 == 0 {
-                Standoff {
-                    lin: LIN0,
-                    grp: GROUP0,
-                    tan_half: 0.0,
-                }
+                Standoff::new(LIN0, GROUP0, 0.0)
             } else {
                 let len = 20.0 + 200.0 * rng.f();
                 let lin = Lin {
@@ -321,11 +317,7 @@ mod tests {
                     cov: [v, 0.3 * v * (rng.f() - 0.5), v * (0.2 + rng.f())],
                     n: 10,
                 };
-                Standoff {
-                    lin,
-                    grp,
-                    tan_half: 0.2 + rng.f(),
-                }
+                Standoff::new(lin, grp, 0.2 + rng.f())
             };
             let got = best_bin(&iv, win, prev, so, &mut bins);
             let want = every_bin(&iv, win, prev, so);
