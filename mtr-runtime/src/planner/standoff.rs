@@ -130,17 +130,19 @@ impl Standoff {
         }
     }
 
-    /// Whether the division-free tests may decide at a point with these
-    /// terms: `|g|²` in 10⁻¹⁵..10¹⁵ and `Q⊥` at least 10⁻³⁰, for a group
-    /// whose variances are at most 10¹⁴ and a cone with `tan²(α/2)` in
-    /// 10⁻³⁰..10³⁰ (checked once, by [`Standoff::new`]). Then both `Q`
-    /// are at most 4·10²⁹, no product in the tests overflows, none that
-    /// decides loses its precision to underflow, and the margins cover the
-    /// rounding. Elsewhere (a map drawn at 10⁻¹⁰ or 10⁹ world units per
-    /// cell, a point at the centroid) the weight is computed.
+    /// The terms at `u` where the division-free tests may decide with them,
+    /// `None` elsewhere: `|g|²` in 10⁻¹⁵..10¹⁵ and `Q⊥` at least 10⁻³⁰, for
+    /// a group whose variances are at most 10¹⁴ and a cone with
+    /// `tan²(α/2)` in 10⁻³⁰..10³⁰ (checked once, by [`Standoff::new`]).
+    /// Then both `Q` are at most 4·10²⁹, no product in the tests
+    /// overflows, none that decides loses its precision to underflow, and
+    /// the margins cover the rounding. Elsewhere (a map drawn at 10⁻¹⁰ or
+    /// 10⁹ world units per cell, a point at the centroid) the weight is
+    /// computed.
     #[inline]
-    fn safe(&self, d2: f32, q_perp: f32) -> bool {
-        self.fast && (1e-15..=1e15).contains(&d2) && q_perp >= 1e-30
+    fn safe_terms(&self, u: f32) -> Option<Terms> {
+        let t = self.terms(u);
+        (self.fast && (1e-15..=1e15).contains(&t.d2) && t.q_perp >= 1e-30).then_some(t)
     }
 
     /// `true` only if `run · weight(u)`, as [`Self::weight`] computes it,
@@ -162,14 +164,14 @@ impl Standoff {
         if self.tan_half <= 0.0 || self.grp.n < 2 || !(run > 0.0 && best > 0.0) {
             return false;
         }
-        let Terms {
+        let Some(Terms {
             d2,
             q_perp,
             q_along,
-        } = self.terms(u);
-        if !self.safe(d2, q_perp) {
+        }) = self.safe_terms(u)
+        else {
             return false;
-        }
+        };
         let d4 = d2 * d2;
         let r = run * MARGIN;
         // The floor: below `best / run` when capped at 0.05 or, uncapped,
@@ -202,14 +204,14 @@ impl Standoff {
         if !(level <= 0.9) {
             return false;
         }
-        let Terms {
+        let Some(Terms {
             d2,
             q_perp,
             q_along,
-        } = self.terms(u);
-        if !self.safe(d2, q_perp) {
+        }) = self.safe_terms(u)
+        else {
             return false;
-        }
+        };
         let d4 = d2 * d2;
         let v = level * MARGIN;
         // The floor alone: at least 0.02, and 0.02 + 0.03·min(1, out).
