@@ -164,14 +164,10 @@ impl Standoff {
         if self.tan_half <= 0.0 || self.grp.n < 2 || !(run > 0.0 && best > 0.0) {
             return false;
         }
-        let Some(Terms {
-            d2,
-            q_perp,
-            q_along,
-        }) = self.safe_terms(u)
-        else {
+        let Some(t) = self.safe_terms(u) else {
             return false;
         };
+        let (d2, q_perp, q_along) = (t.d2, t.q_perp, t.q_along);
         let d4 = d2 * d2;
         let r = run * MARGIN;
         // The floor: below `best / run` when capped at 0.05 or, uncapped,
@@ -204,14 +200,10 @@ impl Standoff {
         if !(level <= 0.9) {
             return false;
         }
-        let Some(Terms {
-            d2,
-            q_perp,
-            q_along,
-        }) = self.safe_terms(u)
-        else {
+        let Some(t) = self.safe_terms(u) else {
             return false;
         };
+        let (d2, q_perp, q_along) = (t.d2, t.q_perp, t.q_along);
         let d4 = d2 * d2;
         let v = level * MARGIN;
         // The floor alone: at least 0.02, and 0.02 + 0.03·min(1, out).
