@@ -592,12 +592,12 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         }
     }
 
-    /// Pick the slots from `score` (entries per neighbour at the probe
-    /// steps): the current MTR, then the neighbours most entered by the
-    /// predicted targets at steps h/2 and h (ties: the first neighbour).
-    /// Returns, per slot, the neighbour it is (`MAX_NEIGHBOURS` for slot 0).
-    fn choose_slots(&mut self, mtr: u32, mut score: [u32; MAX_NEIGHBOURS]) -> [usize; SLOTS] {
-        self.st.slot_mtr[0] = mtr;
+    /// Pick the switch slots from `score` (entries per neighbour at the
+    /// probe steps): slot 0 is the current MTR, set by the caller; then the
+    /// neighbours most entered by the predicted targets at steps h/2 and h
+    /// (ties: the first neighbour). Returns, per slot, the neighbour it is
+    /// (`MAX_NEIGHBOURS` for slot 0).
+    fn choose_slots(&mut self, mut score: [u32; MAX_NEIGHBOURS]) -> [usize; SLOTS] {
         self.st.n_slots = 1;
         let mut of = [MAX_NEIGHBOURS; SLOTS];
         for _ in 1..SLOTS {
@@ -733,7 +733,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 }
             }
         }
-        let of = self.choose_slots(mtr, score);
+        let of = self.choose_slots(score);
         let ns = self.st.n_slots;
         for c in 1..ns {
             self.linearise(c, c0);

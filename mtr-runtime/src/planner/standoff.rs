@@ -350,14 +350,14 @@ mod tests {
             );
             let u = rng.f();
             let run = (1 + rng.next() % 100) as f32;
-            let score = run * so.weight(u);
+            let w = so.weight(u);
+            let score = run * w;
             // Mostly just around the bin's own score, sometimes anywhere.
             let best = if case % 4 == 0 {
                 run * rng.f()
             } else {
                 score * (1.0 + 0.02 * (rng.f() - 0.5))
             };
-            let w = so.weight(u);
             let level = if case % 3 == 0 {
                 0.9 * w
             } else {
