@@ -1154,7 +1154,61 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         true
     }
 
+    /// The canonical following problem on the feasible prefix `k`, into
+    /// the plan. Its constraints are bounds and differences `x_a − x_b ≤ c`,
+    /// so its feasible set is closed under the componentwise maximum and
+    /// minimum and the optimum of `max Σ x_i` (`min` backward) is the
+    /// set's greatest (least) element: the O(h) chain pass computes it
+    /// exactly, the same point the bounded-variable simplex reaches in
+    /// O(h²) per pivot (`mtr-runtime/tests/lp_oracle.rs` checks the two,
+    /// and an independent solver, on 10,000 random chains). Only where the
+    /// pass cannot take the whole prefix — the greedy chose the
+    /// sub-intervals in `f32`, and round-off can leave two that touch
+    /// farther apart than the pass's 10⁻⁹ — the simplex, with its
+    /// feasibility tolerance, solves it ([`Core::solve_lp`]).
     fn solve(&mut self, mtr: u32, x0: f32, k: usize, d: f32, dir: Direction, status: &mut Status) {
+        let st = &mut *self.st;
+        for i in 0..k {
+            let (s, t) = st.sub[i];
+            st.chain_iv[i] = (s as f64, t as f64);
+        }
+        let (x0f, df) = (x0 as f64, d as f64);
+        let exact =
+            k > 0 && solve_chain(x0f, &st.chain_iv[..k], df, dir, &mut st.chain_out[..k]) == k;
+        if exact {
+            for i in 0..k {
+                st.plan_x[i] = st.chain_out[i] as f32;
+            }
+            self.set_plan(mtr, k, dir);
+        } else {
+            self.solve_lp(mtr, x0, k, d, dir, status);
+        }
+    }
+
+    /// The plan's first `len` parameters are set: record it and its points.
+    fn set_plan(&mut self, mtr: u32, len: usize, dir: Direction) {
+        self.st.plan_len = len;
+        self.st.plan_mtr = mtr;
+        self.st.plan_dir = dir;
+        for i in 0..len {
+            self.st.plan_pts[i] = self.map.path_point(mtr, self.st.plan_x[i]);
+        }
+    }
+
+    /// [`Core::solve`] where the chain pass fell short: the simplex on the
+    /// prefix, shortened a step at a time while it fails; should it fail
+    /// on every prefix, the chain pass's longest feasible prefix
+    /// (`LP_FALLBACK`). `chain_iv[..k]` holds the sub-intervals (from
+    /// [`Core::solve`]).
+    fn solve_lp(
+        &mut self,
+        mtr: u32,
+        x0: f32,
+        k: usize,
+        d: f32,
+        dir: Direction,
+        status: &mut Status,
+    ) {
         let (x0, d) = (x0 as f64, d as f64);
         let sign = if dir == Direction::Forward { -1.0 } else { 1.0 };
         let mut kk = k;
@@ -1189,10 +1243,6 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             }
         } else {
             status.insert(Status::LP_FALLBACK);
-            for i in 0..k {
-                let (s, t) = self.st.sub[i];
-                self.st.chain_iv[i] = (s as f64, t as f64);
-            }
             kk = solve_chain(
                 x0,
                 &self.st.chain_iv[..k],
@@ -1215,12 +1265,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         if kk < k {
             status.insert(Status::HORIZON_REDUCED);
         }
-        self.st.plan_len = kk;
-        self.st.plan_mtr = mtr;
-        self.st.plan_dir = dir;
-        for i in 0..kk {
-            self.st.plan_pts[i] = self.map.path_point(mtr, self.st.plan_x[i]);
-        }
+        self.set_plan(mtr, kk, dir);
     }
 
     // ------------------------------------------------------------ search
