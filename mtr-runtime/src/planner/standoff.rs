@@ -159,6 +159,7 @@ impl Standoff {
     /// rounding can make of it in either computation, and both comparisons
     /// a 10⁻³ margin: the skipped bins are exactly those whose computed
     /// score would also lose.
+    #[inline]
     pub(crate) fn below(&self, u: f32, run: f32, best: f32) -> bool {
         const MARGIN: f32 = 1.0 + 1e-3;
         if self.tan_half <= 0.0 || self.grp.n < 2 || !(run > 0.0 && best > 0.0) {
@@ -192,6 +193,7 @@ impl Standoff {
     /// 0.9): the other side of [`Self::below`], from the same terms with
     /// the slack and margin turned the other way, so the sub-interval's
     /// cut walk only computes the weights near where it stops.
+    #[inline]
     pub(crate) fn at_least(&self, u: f32, level: f32) -> bool {
         const MARGIN: f32 = 1.0 + 1e-3;
         if self.tan_half <= 0.0 || self.grp.n < 2 {
