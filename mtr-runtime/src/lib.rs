@@ -9,9 +9,10 @@
 //!   exact in fixed-point integers.
 //! * The planner (module [`planner`], re-exported here): the camera model
 //!   ([`camera`]: [`View`], [`CameraPose`], [`sees`]), target prediction
-//!   ([`predict`]), ghost targets ([`ghost`]), the bounded-variable simplex
-//!   ([`lp`]) and the exact chain pass ([`chain`]) for the canonical
-//!   following problem, and the bounded off-path route ([`route`]).
+//!   ([`predict`]), ghost targets ([`ghost`]), the exact O(h) chain pass
+//!   ([`chain`]) that solves the canonical following problem and the
+//!   bounded-variable simplex ([`lp`]) behind it, and the bounded off-path
+//!   route ([`route`]).
 #![no_std]
 
 pub mod camera;

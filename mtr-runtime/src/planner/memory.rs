@@ -3,9 +3,9 @@
 //! The planner's state splits in two. What grows with the horizon only
 //! (plan, sub-intervals, the LP, the route search) is inline in the
 //! planner value. What grows with the number of targets — positions,
-//! velocities, predicted cells, the interval table — is a [`Work`]: a set
+//! velocities, predicted cells, the interval table — is a `Work`: a set
 //! of slices that either borrow fixed arrays inside a [`crate::Planner`]
-//! (capacities `N`, `H` as const generics: [`Store`]) or are carved out of
+//! (capacities `N`, `H` as const generics: `Store`) or are carved out of
 //! memory the caller provides to a [`crate::BufPlanner`] (capacities set at
 //! creation; [`PlannerLayout`] says how much). Both run the same code
 //! (`Core`), so they give the same poses for the same inputs.

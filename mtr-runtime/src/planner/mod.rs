@@ -44,13 +44,21 @@
 //!    chosen sub-intervals, `|x_1 − x_0| ≤ d`, `|x_{i+1} − x_i| ≤ d`,
 //!    `d = v_C·Δt/|π|`, objective `max Σ x_i` when the group moves toward
 //!    growing s (its last chosen sub-interval lies ahead of x_0), else
-//!    `min Σ x_i`; solved by the bounded-variable simplex ([`crate::lp`]);
-//!    the O(h) pass ([`crate::chain`]) is the fallback should the LP fail
-//!    numerically. Weighting every step (not only x_h as the paper) makes
-//!    the optimum unique and keeps the camera from zig-zagging. **Lazy
-//!    update:** the previous plan, shifted by one step and extended by one,
-//!    is kept while it satisfies every constraint of the new problem; only
-//!    otherwise the LP is solved again (`REPLANNED`).
+//!    `min Σ x_i`. Its constraints are bounds and differences, so its
+//!    feasible set is a lattice and the optimum is the set's greatest
+//!    (least) element: the O(h) pass of [`crate::chain`] computes it
+//!    exactly, the point the bounded-variable simplex ([`crate::lp`])
+//!    reaches in O(h²) per pivot (the two and an independent solver are
+//!    checked against each other in `tests/lp_oracle.rs`). The simplex,
+//!    with its feasibility tolerance, solves the problem only where the
+//!    pass falls short of the greedy's prefix (round-off between two
+//!    sub-intervals that touch); should it fail too, the pass's longest
+//!    feasible prefix is the plan (`LP_FALLBACK`). Weighting every step
+//!    (not only x_h as the paper) makes the optimum unique and keeps the
+//!    camera from zig-zagging. **Lazy update:** the previous plan, shifted
+//!    by one step and extended by one, is kept while it satisfies every
+//!    constraint of the new problem; only otherwise the problem is solved
+//!    again (`REPLANNED`).
 //! 6. **Across MTRs** (section 7): for each other slot M' a plan "travel
 //!    along π_M to the meeting point with π_{M'} (the closest pair of path
 //!    vertices, cached per MTR), cross, then follow in M' with the same
@@ -211,7 +219,9 @@ impl Status {
     pub const GHOSTS_USED: Status = Status(1 << 6);
     /// Some observations were dropped (non-finite or off the map).
     pub const INVALID_INPUT: Status = Status(1 << 7);
-    /// The LP failed and the exact chain pass gave the plan.
+    /// The exact chain pass fell short of the greedy's prefix (round-off),
+    /// the simplex failed too, and the pass's longest feasible prefix gave
+    /// the plan.
     pub const LP_FALLBACK: Status = Status(1 << 8);
     /// Nothing was in view: the camera searched (module [`search`]).
     pub const SEARCHING: Status = Status(1 << 9);
