@@ -78,7 +78,7 @@
 #define MTR_STATUS_INVALID_INPUT (1 << 7)
 
 /**
- * Status flag: the LP failed numerically and the exact chain pass gave the plan.
+ * Status flag: the exact chain pass fell short of the plan's prefix (round-off), the LP failed too, and the pass's longest feasible prefix gave the plan.
  */
 #define MTR_STATUS_LP_FALLBACK (1 << 8)
 

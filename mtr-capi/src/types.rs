@@ -60,7 +60,7 @@ pub const MTR_STATUS_SWITCHED_MTR: u32 = 1 << 5;
 pub const MTR_STATUS_GHOSTS_USED: u32 = 1 << 6;
 /// Status flag: some targets were dropped because they lie off the map.
 pub const MTR_STATUS_INVALID_INPUT: u32 = 1 << 7;
-/// Status flag: the LP failed numerically and the exact chain pass gave the plan.
+/// Status flag: the exact chain pass fell short of the plan's prefix (round-off), the LP failed too, and the pass's longest feasible prefix gave the plan.
 pub const MTR_STATUS_LP_FALLBACK: u32 = 1 << 8;
 /// Status flag: nobody in view; the camera is searching (see `mtr_planner_search`).
 pub const MTR_STATUS_SEARCHING: u32 = 1 << 9;

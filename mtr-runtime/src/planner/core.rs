@@ -1158,10 +1158,10 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// the plan. Its constraints are bounds and differences `x_a − x_b ≤ c`,
     /// so its feasible set is closed under the componentwise maximum and
     /// minimum and the optimum of `max Σ x_i` (`min` backward) is the
-    /// set's greatest (least) element: the O(h) chain pass computes it
-    /// exactly, the same point the bounded-variable simplex reaches in
-    /// O(h²) per pivot (`mtr-runtime/tests/lp_oracle.rs` checks the two,
-    /// and an independent solver, on 10,000 random chains). Only where the
+    /// set's greatest (least) element: the O(h) chain pass computes it, the
+    /// point the bounded-variable simplex reaches up to round-off in O(h²)
+    /// per pivot (`mtr-runtime/tests/lp_oracle.rs` checks the two, and an
+    /// independent solver, to 10⁻⁷ on 10,000 random chains). Only where the
     /// pass cannot take the whole prefix — the greedy chose the
     /// sub-intervals in `f32`, and round-off can leave two that touch
     /// farther apart than the pass's 10⁻⁹ — the simplex, with its
@@ -1198,8 +1198,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// [`Core::solve`] where the chain pass fell short: the simplex on the
     /// prefix, shortened a step at a time while it fails; should it fail
     /// on every prefix, the chain pass's longest feasible prefix
-    /// (`LP_FALLBACK`). `chain_iv[..k]` holds the sub-intervals (from
-    /// [`Core::solve`]).
+    /// (`LP_FALLBACK`).
     fn solve_lp(
         &mut self,
         mtr: u32,
@@ -1243,23 +1242,25 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             }
         } else {
             status.insert(Status::LP_FALLBACK);
-            kk = solve_chain(
+            for i in 0..k {
+                let (s, t) = self.st.sub[i];
+                self.st.chain_iv[i] = (s as f64, t as f64);
+            }
+            let kc = solve_chain(
                 x0,
                 &self.st.chain_iv[..k],
                 d,
                 dir,
                 &mut self.st.chain_out[..k],
-            )
-            .max(1);
+            );
+            // At least one step; past the pass's prefix the camera stays.
+            kk = kc.max(1);
             for i in 0..kk {
-                self.st.plan_x[i] = if i < k {
+                self.st.plan_x[i] = if i < kc {
                     self.st.chain_out[i] as f32
                 } else {
                     x0 as f32
                 };
-            }
-            if k == 0 {
-                self.st.plan_x[0] = x0 as f32;
             }
         }
         if kk < k {
