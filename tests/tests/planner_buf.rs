@@ -96,7 +96,9 @@ fn buf_planner_rejects_bad_memory() {
     let cfg = PlannerConfig::default();
     let start = scenario::start_pose(&map);
     let need = PlannerLayout::new(32, 20).unwrap();
-    assert_eq!(need.bytes, 32 * (12 * 20 + 36));
+    // Per target: cells 4·h, slot 0's intervals 8·h, four [f32; 2] rows,
+    // the heading angle, the switch-slot mask.
+    assert_eq!(need.bytes, 32 * (4 * 20 + 8 * 20 + 4 * 8 + 4 + 8));
     assert_eq!(need.align, 4);
     let mut mem = words(need.bytes + 8);
     let all: &mut [u8] = zerocopy::IntoBytes::as_mut_bytes(&mut mem[..]);

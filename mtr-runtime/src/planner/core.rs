@@ -709,6 +709,9 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         let mut score = [0u32; MAX_NEIGHBOURS];
         let mut targets = [[0u16; MAX_NEIGHBOURS]; 2];
         for k in 0..n {
+            // Until the slots are chosen, each probe's word holds the
+            // neighbours this target's cell has an entry for.
+            let mut nbs = [0u32; 2];
             for (p, &i) in probe.iter().enumerate() {
                 // h ≤ 2: both probes are one step, looked up once and
                 // scored twice (as two probes).
@@ -731,6 +734,10 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                         }
                     }
                 }
+                nbs[p] = seen;
+            }
+            if let Some(m) = self.w.sw.get_mut(k) {
+                *m = nbs;
             }
         }
         let of = self.choose_slots(score);
@@ -739,6 +746,20 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             self.linearise(c, c0);
             for (p, &i) in probe.iter().enumerate() {
                 self.st.cnt[c][i] = targets[p][of[c]];
+            }
+        }
+        // The probes' neighbour words become the switch-slot mask.
+        for k in 0..n {
+            let nbs = self.w.sw.get(k).copied().unwrap_or([0; 2]);
+            if let Some(m) = self.w.sw.get_mut(k) {
+                *m = [0; 2];
+            }
+            for c in 1..ns {
+                for (p, &i) in probe.iter().enumerate() {
+                    if nbs[p] & (1 << of[c]) != 0 {
+                        self.w.set_has(k, c, i);
+                    }
+                }
             }
         }
         let last = self.st.slot_mtr[..ns].iter().copied().max().unwrap_or(0);
@@ -762,6 +783,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                                 // One count per target, as for slot 0.
                                 self.st.cnt[c][i] += 1;
                                 seen[c] = true;
+                                self.w.set_has(k, c, i);
                             }
                         }
                     }
@@ -898,8 +920,12 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         for k in 0..self.st.n {
             let cell = self.w.cell(k, i);
             let mut v = EMPTY;
+            // The lookup pass saw no entry for this slot: nothing to read
+            // (a step the mask does not hold is always looked up).
+            let may = self.w.may_have(k, c, i);
             // Increasing MTR ids: the first id ≥ m ends the search.
-            if let Some(e) = self.map.entries(cell).find(|e| e.mtr >= m)
+            if may
+                && let Some(e) = self.map.entries(cell).find(|e| e.mtr >= m)
                 && e.mtr == m
             {
                 v = lin.clip(self.map.cell_center(cell), e.s, e.t, rf);

@@ -19,9 +19,11 @@
 //! | slot 0's interval of target k at step i (`i·cap + k`) | `[f32; 2]` | cap·h | 8·cap·h |
 //! | positions, velocities, next positions, one step of another slot's intervals | `[f32; 2]` | 4·cap | 32·cap |
 //! | heading angles | `f32` | cap | 4·cap |
+//! | which switch slots have an entry for target k, per step ([`SwitchMask`]) | `[u32; 2]` | cap | 8·cap |
 //!
-//! so `bytes = cap·(12·h + 36)`: 70,656 B for 256 targets at h = 20.
+//! so `bytes = cap·(12·h + 44)`: 72,704 B for 256 targets at h = 20.
 
+use super::SLOTS;
 use zerocopy::{FromBytes, IntoBytes, KnownLayout};
 
 /// Most steps a [`crate::BufPlanner`] plans (its inline part is sized for this).
@@ -31,6 +33,30 @@ pub const MAX_CAPACITY: usize = 4096;
 
 /// An interval that holds nothing (`s > t`).
 pub(crate) const EMPTY: [f32; 2] = [1.0, 0.0];
+
+/// Steps of a target's switch-slot mask: bit `(c − 1)·MASK_STEPS + i` of
+/// its two words says whether its predicted cell at step `i` has an entry
+/// for switch slot `c` (1..`SLOTS`); steps from `MASK_STEPS` on are not in the
+/// mask (always looked up).
+pub(crate) const MASK_STEPS: usize = 21;
+const _: () = assert!(
+    (SLOTS - 1) * MASK_STEPS <= 64,
+    "the switch-slot mask is two words"
+);
+
+/// One target's switch-slot mask (see [`MASK_STEPS`]).
+pub(crate) type SwitchMask = [u32; 2];
+
+/// The mask's bit for slot `c` (1..`SLOTS`) at step `i`, as (word, bit);
+/// `None` where the mask does not hold it.
+#[inline]
+pub(crate) fn mask_bit(c: usize, i: usize) -> Option<(usize, u32)> {
+    if c == 0 || c >= SLOTS || i >= MASK_STEPS {
+        return None;
+    }
+    let b = (c - 1) * MASK_STEPS + i;
+    Some((b >> 5, 1 << (b & 31)))
+}
 
 /// Memory a [`crate::BufPlanner`] needs for its per-target tables.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -49,9 +75,9 @@ impl PlannerLayout {
         if capacity == 0 || capacity > MAX_CAPACITY || horizon == 0 || horizon > MAX_HORIZON {
             return None;
         }
-        // Bounded above: 4096 · (12 · 20 + 36) < 2^21, no overflow.
+        // Bounded above: 4096 · (12 · 20 + 44) < 2^21, no overflow.
         Some(PlannerLayout {
-            bytes: capacity * (12 * horizon + 36),
+            bytes: capacity * (12 * horizon + 44),
             align: 4,
         })
     }
@@ -114,6 +140,10 @@ pub(crate) struct Work<'b> {
     /// Slot 0's interval of target k at step i at `i·cap + k`; `EMPTY` when
     /// none. [Size: hs × cap] [Unit: path parameter]
     pub iv0: &'b mut [[f32; 2]],
+    /// Which switch slots have an entry for target k, per step, from the
+    /// lookup pass, so a switch slot's on-demand lookups skip the targets
+    /// without one. [Size: cap]
+    pub sw: &'b mut [SwitchMask],
 }
 
 impl<'b> Work<'b> {
@@ -129,6 +159,26 @@ impl<'b> Work<'b> {
             angles: &mut *self.angles,
             cells: &mut *self.cells,
             iv0: &mut *self.iv0,
+            sw: &mut *self.sw,
+        }
+    }
+
+    /// Whether target `k`'s predicted cell at step `i` may have an entry
+    /// for slot `c` ≥ 1: its mask bit, or `true` where the mask does not
+    /// hold the step.
+    #[inline]
+    pub fn may_have(&self, k: usize, c: usize, i: usize) -> bool {
+        match (mask_bit(c, i), self.sw.get(k)) {
+            (Some((w, b)), Some(m)) => m[w] & b != 0,
+            _ => true,
+        }
+    }
+
+    /// Record that target `k`'s cell at step `i` has an entry for slot `c`.
+    #[inline]
+    pub fn set_has(&mut self, k: usize, c: usize, i: usize) {
+        if let (Some((w, b)), Some(m)) = (mask_bit(c, i), self.sw.get_mut(k)) {
+            m[w] |= b;
         }
     }
 
@@ -176,6 +226,7 @@ impl<'b> Work<'b> {
         let next_pos = take::<[f32; 2]>(&mut rest, cap).ok_or(mis)?;
         let ivs = take::<[f32; 2]>(&mut rest, cap).ok_or(mis)?;
         let angles = take::<f32>(&mut rest, cap).ok_or(mis)?;
+        let sw = take::<SwitchMask>(&mut rest, cap).ok_or(mis)?;
         cells.fill(u32::MAX);
         iv0.fill(EMPTY);
         pos.fill([0.0; 2]);
@@ -183,6 +234,7 @@ impl<'b> Work<'b> {
         next_pos.fill([0.0; 2]);
         ivs.fill(EMPTY);
         angles.fill(0.0);
+        sw.fill([0; 2]);
         Ok(Work {
             cap,
             hs: h,
@@ -193,6 +245,7 @@ impl<'b> Work<'b> {
             angles,
             cells,
             iv0,
+            sw,
         })
     }
 }
@@ -220,6 +273,7 @@ pub(crate) struct Store<const N: usize, const H: usize> {
     angles: [f32; N],
     cells: [[u32; H]; N],
     iv0: [[[f32; 2]; N]; H],
+    sw: [SwitchMask; N],
 }
 
 impl<const N: usize, const H: usize> Store<N, H> {
@@ -233,6 +287,7 @@ impl<const N: usize, const H: usize> Store<N, H> {
             angles: [0.0; N],
             cells: [[u32::MAX; H]; N],
             iv0: [[EMPTY; N]; H],
+            sw: [[0; 2]; N],
         }
     }
 
@@ -248,11 +303,39 @@ impl<const N: usize, const H: usize> Store<N, H> {
             angles: &mut self.angles,
             cells: self.cells.as_flattened_mut(),
             iv0: self.iv0.as_flattened_mut(),
+            sw: &mut self.sw,
         }
     }
 
     /// Positions (visible, then ghosts).
     pub fn pos(&self) -> &[[f32; 2]] {
         &self.pos
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every switch slot and masked step has its own bit of the two words,
+    /// and nothing else has one.
+    #[test]
+    fn mask_bits_are_distinct_and_in_range() {
+        let mut seen = [0u32; 2];
+        for c in 0..SLOTS + 2 {
+            for i in 0..MASK_STEPS + 3 {
+                match mask_bit(c, i) {
+                    Some((w, b)) => {
+                        assert!((1..SLOTS).contains(&c) && i < MASK_STEPS, "{c} {i}");
+                        assert!(w < 2 && b.count_ones() == 1);
+                        assert_eq!(seen[w] & b, 0, "slot {c} step {i} shares a bit");
+                        seen[w] |= b;
+                    }
+                    None => assert!(c == 0 || c >= SLOTS || i >= MASK_STEPS, "{c} {i}"),
+                }
+            }
+        }
+        let bits = seen[0].count_ones() + seen[1].count_ones();
+        assert_eq!(bits as usize, (SLOTS - 1) * MASK_STEPS);
     }
 }

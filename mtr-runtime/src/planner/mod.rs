@@ -354,7 +354,7 @@ impl<'m, const N: usize, const H: usize> Planner<'m, N, H> {
 /// # fn demo(map: MtrMap) -> Result<(), mtr_runtime::BufError> {
 /// let cfg = PlannerConfig::default(); // horizon 20
 /// let layout = PlannerLayout::new(256, cfg.horizon as usize).unwrap();
-/// let mut mem = [0u32; 256 * (12 * 20 + 36) / 4]; // 4-byte aligned
+/// let mut mem = [0u32; 256 * (12 * 20 + 44) / 4]; // 4-byte aligned
 /// let bytes: &mut [u8] = zerocopy::IntoBytes::as_mut_bytes(&mut mem[..]);
 /// assert!(bytes.len() >= layout.bytes);
 /// let mut camera = BufPlanner::new(map, cfg, CameraPose::default(), 256, bytes)?;
