@@ -3,7 +3,7 @@
 //! one call per frame (`mtr_planner_step`), and the read-outs for drawing
 //! and debugging (pose, plan, ghosts, all targets, current MTR, config).
 //!
-//! The caller's buffer holds, from its start: a [`Slot`] (a marker, the
+//! The caller's buffer holds, from its start: a `Slot` (a marker, the
 //! capacity, the map, the runtime's [`BufPlanner`], a few KiB), then the
 //! planner's work memory (`mtr_runtime::PlannerLayout`: its per-target and
 //! per-step tables), then a scratch array of `capacity` target

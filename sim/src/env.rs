@@ -1,11 +1,11 @@
 //! The world the simulator runs in: an occupancy grid with a line-of-sight
 //! rule and the camera "seen" test.
 //!
-//! In: a map, either a loaded `.mtr` file ([`MtrEnv`], the real one, which
+//! In: a map, either a loaded `.mtr` file ([`MtrEnv`](crate::mtr::MtrEnv), the real one, which
 //! answers every question through `mtr_runtime`'s public API) or a plain
 //! occupancy grid ([`GridEnv`], for small unit-test scenes). Out: the
 //! [`Env`] trait every part of the simulator uses. Invariant: one rule judges
-//! visibility for every camera — [`Env::sees`] — and for [`MtrEnv`] it is
+//! visibility for every camera — [`Env::sees`] — and for [`MtrEnv`](crate::mtr::MtrEnv) it is
 //! exactly the runtime's `sees`, the rule the MTR planner itself uses.
 //!
 //! Conventions follow `mtrc::map`: cell `(c, r)` has index `r·width + c` and
@@ -105,7 +105,7 @@ pub fn in_cone(cam: &Pose, view: &View, p: V2) -> bool {
 
 /// A plain occupancy grid with its own implementation of the project's grid
 /// visibility rule. Used for unit-test scenes only; experiments run on
-/// [`MtrEnv`], and a test checks the two rules agree.
+/// [`MtrEnv`](crate::mtr::MtrEnv), and a test checks the two rules agree.
 #[derive(Clone, Debug)]
 pub struct GridEnv {
     /// Columns. [Unit: cells]

@@ -19,7 +19,7 @@
 //! | slot 0's interval of target k at step i (`i·cap + k`) | `[f32; 2]` | cap·h | 8·cap·h |
 //! | positions, velocities, next positions, one step of another slot's intervals | `[f32; 2]` | 4·cap | 32·cap |
 //! | heading angles | `f32` | cap | 4·cap |
-//! | which switch slots have an entry for target k, per step ([`SwitchMask`]) | `[u32; 2]` | cap | 8·cap |
+//! | which switch slots have an entry for target k, per step (`SwitchMask`) | `[u32; 2]` | cap | 8·cap |
 //!
 //! so `bytes = cap·(12·h + 44)`: 72,704 B for 256 targets at h = 20.
 

@@ -3,8 +3,8 @@
 //! templates (`.tx`, `.tj`), read from paths relative to the file that names
 //! them.
 //!
-//! Flow: bytes → a front end ([`tmx`] or [`tmj`], chosen by the first
-//! non-blank byte) → one typed [`model::TiledMap`] → the blocking rule below
+//! Flow: bytes → a front end (`tmx` or `tmj`, chosen by the first
+//! non-blank byte) → one typed `model::TiledMap` → the blocking rule below
 //! → world-space primitives (tile squares, polygons, polylines) → the grid.
 //!
 //! **Units.** One world unit is one map tile: Tiled pixel `(px, py)` is
@@ -43,7 +43,7 @@
 //! elements, CSV, or base64 (uncompressed, zlib, gzip, zstd); flip flags.
 //! Tileset images are never read.
 //!
-//! **Hash.** [`Loader`] feeds FNV-1a with the map bytes, then for each
+//! **Hash.** `Loader` feeds FNV-1a with the map bytes, then for each
 //! external file read (in order, once each) its path as written, a 0 byte,
 //! its length (u64 LE) and its bytes; then `tiled`, the cell size (f64 LE
 //! bits) and each `--tiled-layer` name followed by a 0 byte.
