@@ -22,6 +22,9 @@ use crate::predict::{advance, advance_tracked, clip_speed};
 use crate::route::Router;
 use core::f32::consts::TAU;
 
+// The probe steps keep a target's neighbours with an entry in a `u32`.
+const _: () = assert!(MAX_NEIGHBOURS <= 32, "neighbour sets are 32-bit words");
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Mode {
     /// Heading for `(mtr, param)`; `None` = goal not chosen yet.
@@ -672,6 +675,10 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// then the slots are chosen and the other steps looked up against
     /// them. A cell's entries come in increasing MTR id (the format's delta
     /// coding makes it so), so each read stops past the largest id wanted.
+    /// The pass also records, per target and step, which switch slots have
+    /// an entry (`Work::sw`; during the probe steps it holds the neighbours
+    /// with one, turned into slot bits once the slots are chosen), so
+    /// [`Core::fill_slot_step`] reads only the cells that have one.
     ///
     /// Range clipping: an MTR interval only says "in line of sight"; in an
     /// open room it is the whole path, although most of it is beyond

@@ -142,7 +142,9 @@ pub(crate) struct Work<'b> {
     pub iv0: &'b mut [[f32; 2]],
     /// Which switch slots have an entry for target k, per step, from the
     /// lookup pass, so a switch slot's on-demand lookups skip the targets
-    /// without one. [Size: cap]
+    /// without one (see [`MASK_STEPS`]; inside the lookup pass, until the
+    /// slots are chosen, the two words hold the probe steps' neighbours
+    /// with an entry). [Size: cap]
     pub sw: &'b mut [SwitchMask],
 }
 
