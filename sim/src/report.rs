@@ -11,10 +11,11 @@ use core::fmt::Write as _;
 /// empty when the oracle is not among the rows).
 pub const CSV_HEADER: &str = "env,camera,targets,speed_ratio,runs,steps,visibility_mean,visibility_std,plan_us_median,plan_us_p99,distance_per_step,violations,goals_per_run,plan_us_median_seen,seen_step_fraction,blind_step_fraction,longest_blind_steps,reacquire_steps_median,runs_lost,camera_accel_p95,visibility_share_of_oracle";
 
-/// A number with `digits` decimals, or an empty field when it is not finite.
-fn opt(x: f64, digits: usize) -> String {
+/// A number in full (the shortest form that reads back as the same `f64`),
+/// or an empty field when it is not finite.
+fn opt(x: f64) -> String {
     if x.is_finite() {
-        format!("{x:.digits$}")
+        format!("{x}")
     } else {
         String::new()
     }
@@ -47,14 +48,15 @@ fn csv_field(s: &str) -> String {
     }
 }
 
-/// The rows as CSV.
+/// The rows as CSV. Every number is written in full, so a table built from
+/// the CSV (`--combine`) rounds exactly the values the direct one rounds.
 pub fn csv(rows: &[Row]) -> String {
     let mut s = String::from(CSV_HEADER);
     s.push('\n');
     for r in rows {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{:.6},{:.6},{:.2},{:.2},{:.4},{},{:.2},{:.2},{:.4},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             csv_field(&r.env),
             csv_field(&r.camera),
             r.targets,
@@ -70,12 +72,12 @@ pub fn csv(rows: &[Row]) -> String {
             r.goals_per_run,
             r.plan_us_median_seen,
             r.seen_step_fraction,
-            opt(r.blind_step_fraction, 6),
-            opt(r.longest_blind_steps, 2),
-            opt(r.reacquire_steps_median, 1),
+            opt(r.blind_step_fraction),
+            opt(r.longest_blind_steps),
+            opt(r.reacquire_steps_median),
             r.runs_lost.map_or(String::new(), |x| x.to_string()),
-            opt(r.camera_accel_p95, 6),
-            opt(share_of_oracle(rows, r), 6),
+            opt(r.camera_accel_p95),
+            opt(share_of_oracle(rows, r)),
         );
     }
     s

@@ -129,7 +129,10 @@ fn csv_round_trips_and_combined_rows_sort_in_paper_order() {
 /// `mtrc experiment --combine` builds its tables from CSV files. With four
 /// decimals in the CSV, a mean of 0.21753 was written 0.2175 and shown
 /// 0.217 in the combined table but 0.218 in the direct one (seen in the
-/// Fig. 6 IO rows). The CSV now keeps six decimals of the visibility.
+/// Fig. 6 IO rows). Six decimals were not enough either: a p99 planning
+/// time written 23.15 showed 23.2 combined and 23.1 direct (a CI run). The
+/// CSV now writes every number in full; the times here are the measured
+/// ones, so this also covers whatever they happen to be.
 #[test]
 fn combined_table_shows_the_same_digits_as_the_direct_one() {
     let s = scene("room");
@@ -138,6 +141,9 @@ fn combined_table_shows_the_same_digits_as_the_direct_one() {
     for (i, r) in rows.iter_mut().enumerate() {
         r.visibility_mean = [0.21753, 0.05953, 0.9137498][i % 3];
         r.visibility_std = [0.05953, 0.0864, 0.21753][i % 3];
+        // Values one rounding short of a displayed digit's edge.
+        r.plan_us_p99 = [23.1496, 1.234996, 149.4996][i % 3];
+        r.distance_per_step = [0.12349, 0.0304999, 0.5][i % 3];
     }
     let back = mtr_sim::report::parse_csv(&mtr_sim::report::csv(&rows)).unwrap();
     let sweep = mtr_sim::experiment::Sweep::None;
