@@ -131,8 +131,9 @@ fn csv_round_trips_and_combined_rows_sort_in_paper_order() {
 /// 0.217 in the combined table but 0.218 in the direct one (seen in the
 /// Fig. 6 IO rows). Six decimals were not enough either: a p99 planning
 /// time written 23.15 showed 23.2 combined and 23.1 direct (a CI run). The
-/// CSV now writes every number in full; the times here are the measured
-/// ones, so this also covers whatever they happen to be.
+/// CSV now writes every number in full. The test sets values one rounding
+/// short of a displayed digit's edge; the other times are the measured
+/// ones, whatever they happen to be.
 #[test]
 fn combined_table_shows_the_same_digits_as_the_direct_one() {
     let s = scene("room");

@@ -1205,16 +1205,20 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             let (s, t) = st.sub[i];
             st.chain_iv[i] = (s as f64, t as f64);
         }
-        let (x0f, df) = (x0 as f64, d as f64);
-        let exact =
-            k > 0 && solve_chain(x0f, &st.chain_iv[..k], df, dir, &mut st.chain_out[..k]) == k;
-        if exact {
+        let kc = solve_chain(
+            x0 as f64,
+            &st.chain_iv[..k],
+            d as f64,
+            dir,
+            &mut st.chain_out[..k],
+        );
+        if k > 0 && kc == k {
             for i in 0..k {
                 st.plan_x[i] = st.chain_out[i] as f32;
             }
             self.set_plan(mtr, k, dir);
         } else {
-            self.solve_lp(mtr, x0, k, d, dir, status);
+            self.solve_lp(mtr, x0, k, kc, d, dir, status);
         }
     }
 
@@ -1230,13 +1234,15 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
 
     /// [`Core::solve`] where the chain pass fell short: the simplex on the
     /// prefix, shortened a step at a time while it fails; should it fail
-    /// on every prefix, the chain pass's longest feasible prefix
-    /// (`LP_FALLBACK`).
+    /// on every prefix, the chain pass's longest feasible prefix `kc`,
+    /// which [`Core::solve`] left in `chain_out` (`LP_FALLBACK`).
+    #[allow(clippy::too_many_arguments)]
     fn solve_lp(
         &mut self,
         mtr: u32,
         x0: f32,
         k: usize,
+        kc: usize,
         d: f32,
         dir: Direction,
         status: &mut Status,
@@ -1275,17 +1281,6 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             }
         } else {
             status.insert(Status::LP_FALLBACK);
-            for i in 0..k {
-                let (s, t) = self.st.sub[i];
-                self.st.chain_iv[i] = (s as f64, t as f64);
-            }
-            let kc = solve_chain(
-                x0,
-                &self.st.chain_iv[..k],
-                d,
-                dir,
-                &mut self.st.chain_out[..k],
-            );
             // At least one step; past the pass's prefix the camera stays.
             kk = kc.max(1);
             for i in 0..kk {

@@ -46,9 +46,9 @@
 //!    growing s (its last chosen sub-interval lies ahead of x_0), else
 //!    `min Σ x_i`. Its constraints are bounds and differences, so its
 //!    feasible set is a lattice and the optimum is the set's greatest
-//!    (least) element: the O(h) pass of [`crate::chain`] computes it
-//!    exactly, the point the bounded-variable simplex ([`crate::lp`])
-//!    reaches in O(h²) per pivot (the two and an independent solver are
+//!    (least) element: the O(h) pass of [`crate::chain`] computes it, the
+//!    point the bounded-variable simplex ([`crate::lp`]) reaches up to
+//!    round-off in O(h²) per pivot (the two and an independent solver are
 //!    checked against each other in `tests/lp_oracle.rs`). The simplex,
 //!    with its feasibility tolerance, solves the problem only where the
 //!    pass falls short of the greedy's prefix (round-off between two
