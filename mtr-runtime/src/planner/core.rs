@@ -854,10 +854,10 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     ///
     /// `need`: the score only matters if it exceeds this (a switch plan
     /// must beat staying and the best switch so far). A step adds at most
-    /// `cnt[c][i]` (every target with an interval there; the weight is at
-    /// most 1), so once the score plus the remaining steps' counts cannot
-    /// exceed `need` the scan stops and returns the partial score, which
-    /// does not exceed it either: the same decision, fewer lookups.
+    /// [`Core::step_most`], so once the score plus the remaining steps'
+    /// most cannot exceed `need` the scan stops and returns the partial
+    /// score, which does not exceed it either: the same decision, fewer
+    /// lookups.
     fn greedy(
         &mut self,
         c: usize,
@@ -870,17 +870,21 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         let mut score = 0;
         let n = self.st.n;
         let h = self.st.h;
-        let mut rest: u32 = self.st.cnt[c][from.min(h)..h]
-            .iter()
-            .map(|&v| u32::from(v))
-            .sum();
+        // What each step can add at most (only needed against `need`).
+        let mut most = [0u16; H];
+        if need.is_some() {
+            for (i, m) in most.iter_mut().enumerate().take(h).skip(from) {
+                *m = self.step_most(c, i, r0, d, i + 1 - from);
+            }
+        }
+        let mut rest: u32 = most.iter().map(|&v| u32::from(v)).sum();
         // Only slot 0's sub-intervals are kept (the plan); a switch slot's
         // greedy is only scored.
         for i in from..h {
             if need.is_some_and(|t| score + rest <= t) {
                 return (i, score);
             }
-            rest -= u32::from(self.st.cnt[c][i]);
+            rest -= u32::from(most.get(i).copied().unwrap_or(0));
             let win = ((r.0 - d).max(0.0), (r.1 + d).min(1.0));
             let prev = 0.5 * (r.0 + r.1);
             let so = self.standoff(c, i);
@@ -902,6 +906,37 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             }
         }
         (self.st.h, score)
+    }
+
+    /// The most step `i` of slot `c`'s greedy can add, `k` steps after it
+    /// starts from `r0` with reach `d`: every target with an interval there
+    /// (`cnt[c][i]`) times the most the stand-off weight can be anywhere
+    /// the camera may be by then, rounded as the scan rounds a step's
+    /// score and at least 1 (a step that meets any interval counts once).
+    /// Each step's window is the last sub-interval widened by `d`, so the
+    /// camera is within `k·d` of `r0` (widened by far more than the
+    /// windows' rounding); [`super::standoff::Ranges::weight_max`] bounds
+    /// the weight there.
+    /// Without a stand-off, the count.
+    fn step_most(&self, c: usize, i: usize, r0: (f32, f32), d: f32, k: usize) -> u16 {
+        let cnt = self
+            .st
+            .cnt
+            .get(c)
+            .and_then(|r| r.get(i))
+            .copied()
+            .unwrap_or(0);
+        if cnt == 0 {
+            return 0;
+        }
+        let Some(rg) = self.standoff(c, i).ranges() else {
+            return cnt;
+        };
+        let k = k as f32;
+        let r = k * d * (1.0 + 1e-5) + 1e-6 * k;
+        let w = rg.weight_max((r0.0 - r).max(0.0), (r0.1 + r).min(1.0));
+        // The weight is at most 1, so this is at most the count.
+        round_count(f32::from(cnt) * w).clamp(1, u32::from(cnt)) as u16
     }
 
     /// Targets at step `i` of slot 0 whose interval contains `x`.
@@ -930,6 +965,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             // The lookup pass saw no entry for this slot: nothing to read
             // (a step the mask does not hold is always looked up).
             let may = self.w.may_have(k, c, i);
+            #[cfg(test)]
+            tests::audit(may, i, self.map.entries(cell).any(|e| e.mtr == m));
             // Increasing MTR ids: the first id ≥ m ends the search.
             if may
                 && let Some(e) = self.map.entries(cell).find(|e| e.mtr >= m)
@@ -1605,4 +1642,155 @@ fn move_toward(p: [f32; 2], q: [f32; 2], step: f32) -> [f32; 2] {
 
 fn sq(v: f32) -> f32 {
     v * v
+}
+
+#[cfg(test)]
+mod tests {
+    //! The switch-slot mask against looking every target up: a test build
+    //! of `fill_slot_step` also reads the entries of every target the mask
+    //! skips and counts those that had one for the slot (there must be
+    //! none), over the firmware's scenario with horizons 1, 2, 7 and 20
+    //! (`Planner<16, 20>`) and 24 (`Planner<16, 24>`, whose steps from
+    //! [`MASK_STEPS`] on the mask does not hold and are always looked up).
+    extern crate std;
+    use super::super::memory::MASK_STEPS;
+    use super::super::test_rng::Rng;
+    use super::{CameraPose, MtrMap, PlannerConfig, TAU, TargetObs, advance, sees};
+    use crate::planner::Planner;
+    use crate::scenario::{Camera, config, run_with, start_pose};
+    use core::cell::Cell;
+    use std::vec::Vec;
+
+    std::thread_local! {
+        /// Targets the mask skipped, skipped ones that had an entry, and
+        /// lookups at steps past the mask.
+        static AUDIT: Cell<[u64; 4]> = const { Cell::new([0; 4]) };
+    }
+
+    /// One target's lookup in `fill_slot_step`: whether the mask let it
+    /// through, at which step, and whether the cell has an entry for the
+    /// slot's MTR.
+    pub(super) fn audit(may: bool, step: usize, has: bool) {
+        AUDIT.with(|a| {
+            let mut v = a.get();
+            v[0] += u64::from(!may);
+            v[1] += u64::from(!may && has);
+            v[2] += u64::from(step >= MASK_STEPS);
+            v[3] += 1;
+            a.set(v);
+        });
+    }
+
+    fn take() -> [u64; 4] {
+        AUDIT.with(|a| a.replace([0; 4]))
+    }
+
+    /// `frames` frames of `camera` (made with `cfg`) watching a spread
+    /// group: [`SPREAD`] targets starting on the paths of different MTRs,
+    /// each walking with a heading that drifts at random, kept in free
+    /// space by the prediction's own motion rule.
+    fn run_spread<C: Camera>(map: MtrMap, cfg: PlannerConfig, camera: &mut C, frames: u32) {
+        let mut rng = Rng(0x3c6e_f372_fe94_f82b);
+        let m = map.mtr_count().max(1);
+        let mut pos: Vec<[f32; 2]> = (0..SPREAD as u32)
+            .map(|k| map.path_point(k % m, 0.25 + 0.5 * rng.f()))
+            .collect();
+        let mut heading: Vec<f32> = (0..SPREAD).map(|_| TAU * rng.f()).collect();
+        let mut vel = std::vec![[0.0f32; 2]; SPREAD];
+        let mut pose = CameraPose {
+            pos: pos[0],
+            heading: 0.0,
+        };
+        let mut seen = Vec::new();
+        for _ in 0..frames {
+            seen.clear();
+            for k in 0..SPREAD {
+                if sees(&map, &pose, &cfg.view, pos[k]) {
+                    seen.push(TargetObs {
+                        pos: pos[k],
+                        vel: vel[k],
+                    });
+                }
+            }
+            pose = camera.step(&seen, SPREAD as u32).pose;
+            for k in 0..SPREAD {
+                heading[k] += 0.6 * (rng.f() - 0.5);
+                let sp = cfg.target_speed * (0.5 + 0.5 * rng.f());
+                let v = [sp * libm::cosf(heading[k]), sp * libm::sinf(heading[k])];
+                let (p, v) = advance(&map, pos[k], v, cfg.dt);
+                pos[k] = p;
+                vel[k] = v;
+            }
+        }
+    }
+
+    /// Targets of [`run_spread`].
+    const SPREAD: usize = 24;
+
+    #[test]
+    fn the_mask_skips_only_targets_without_an_entry() {
+        let bytes = include_bytes!("../../../firmware/data/map.mtr");
+        // Aligned copy: the format reads its tables in place.
+        let mut words = std::vec![0u32; bytes.len().div_ceil(4)];
+        let buf: &mut [u8] = zerocopy::IntoBytes::as_mut_bytes(&mut words[..]);
+        buf[..bytes.len()].copy_from_slice(bytes);
+        let map = MtrMap::from_bytes(&buf[..bytes.len()]).expect("the firmware map loads");
+        // Each horizon at the scenario's speeds and with unlimited speed
+        // (switch plans then start at step 0), with the scenario's compact
+        // group and with a spread one.
+        let mut rows: Vec<(u32, bool, bool, [u64; 4])> = Vec::new();
+        for horizon in [1u32, 2, 7, 20, 24] {
+            for unlimited_speed in [false, true] {
+                for spread in [false, true] {
+                    let cfg = PlannerConfig {
+                        horizon,
+                        unlimited_speed,
+                        ..config(&map)
+                    };
+                    let start = start_pose(&map);
+                    take();
+                    match (horizon <= 20, spread) {
+                        (true, false) => run_with(
+                            map,
+                            &mut Planner::<16, 20>::new(map, cfg, start),
+                            600,
+                            |_, _| {},
+                        ),
+                        (false, false) => run_with(
+                            map,
+                            &mut Planner::<16, 24>::new(map, cfg, start),
+                            600,
+                            |_, _| {},
+                        ),
+                        (true, true) => {
+                            run_spread(map, cfg, &mut Planner::<32, 20>::new(map, cfg, start), 600)
+                        }
+                        (false, true) => {
+                            run_spread(map, cfg, &mut Planner::<32, 24>::new(map, cfg, start), 600)
+                        }
+                    }
+                    rows.push((horizon, unlimited_speed, spread, take()));
+                }
+            }
+        }
+        for &(h, unlimited, spread, [_, missed, past, _]) in &rows {
+            assert_eq!(
+                missed, 0,
+                "horizon {h} (unlimited speed {unlimited}, spread {spread}): the mask skipped {missed} targets with an entry"
+            );
+            if h as usize > MASK_STEPS {
+                assert!(
+                    past > 0,
+                    "horizon {h}: nothing looked up past the mask ({rows:?})"
+                );
+            } else {
+                assert_eq!(past, 0, "horizon {h}: {rows:?}");
+            }
+        }
+        // The check must have had something to check at every horizon.
+        for h in [1u32, 2, 7, 20, 24] {
+            let skipped: u64 = rows.iter().filter(|r| r.0 == h).map(|r| r.3[0]).sum();
+            assert!(skipped > 0, "horizon {h}: no target was skipped ({rows:?})");
+        }
+    }
 }

@@ -113,13 +113,28 @@ impl Standoff {
 
     /// The weight's terms at path parameter `u` (see [`Terms`]), one
     /// expression for every test of the weight so they all round alike.
+    #[inline]
     fn terms(&self, u: f32) -> Terms {
+        self.terms_of(self.offset(u))
+    }
+
+    /// `g = c − x(u)`, the offset from the path point at `u` to the
+    /// group's centroid, as every test of the weight computes it.
+    /// [Unit: world units]
+    #[inline]
+    fn offset(&self, u: f32) -> [f32; 2] {
         let l = self.lin;
         let x = [
             l.p[0] + (u - l.f) * l.len * l.tau[0],
             l.p[1] + (u - l.f) * l.len * l.tau[1],
         ];
-        let (gx, gy) = (self.grp.c[0] - x[0], self.grp.c[1] - x[1]);
+        [self.grp.c[0] - x[0], self.grp.c[1] - x[1]]
+    }
+
+    /// The terms for the offset `g` (see [`Terms`]).
+    #[inline]
+    fn terms_of(&self, g: [f32; 2]) -> Terms {
+        let [gx, gy] = g;
         let [sxx, sxy, syy] = self.grp.cov;
         // σ⊥² = n⊥ᵀ Σ n⊥ with n⊥ = (−gy, gx)/|g|; σ∥² with (gx, gy)/|g|:
         // these are the numerators, |g|²·σ².
@@ -234,11 +249,21 @@ impl Standoff {
         if self.tan_half <= 0.0 || self.grp.n < 2 {
             return 1.0;
         }
+        self.weight_of(self.terms(u))
+    }
+
+    /// The weight from its terms (with a stand-off and a group of at
+    /// least two). Every step is a correctly rounded operation monotone in
+    /// each term, so the result never decreases with `d2` and never
+    /// increases with `q_perp` or `q_along` (for `d2 > 0`): the weight
+    /// of bounds on the terms bounds the weight ([`Ranges::weight_max`]).
+    #[inline]
+    fn weight_of(&self, t: Terms) -> f32 {
         let Terms {
             d2,
             q_perp,
             q_along,
-        } = self.terms(u);
+        } = t;
         let [sxx, _, syy] = self.grp.cov;
         let (var_perp, var_along) = if d2 > 0.0 {
             (q_perp / d2, q_along / d2)
@@ -281,11 +306,178 @@ impl Standoff {
         let floor = 0.02 + 0.03 * out;
         w.max(floor)
     }
+
+    /// The terms as quadratics along the path, for bounds on the weight
+    /// over a stretch of it ([`Ranges`]); `None` without a stand-off, or
+    /// where the division-free tests would not decide either (see
+    /// [`Self::safe_terms`]).
+    ///
+    /// On the exact line, `g(v) = (c − p) − v·len·τ` with `v = u − f`, and
+    /// each term is `q(v) = gᵀMg` for a fixed `M` (the identity, Σ, and
+    /// Σ's adjugate for `Q⊥`): `q(v) = a + b·v + c·v²`. The computed terms
+    /// differ from that by the rounding of the point, of the offset and of
+    /// the products, and the coefficients by their own rounding; with
+    /// `e` = 10⁻⁶ of the largest coordinate involved (six roundings of it
+    /// bound the point's and the offset's error in each coordinate) and
+    /// `H` a bound on `|g|∞` over the path, the whole difference is at
+    /// most `|M|·(2e·(2H + e) + 10⁻⁵·H²)` (`|M|` the sum of the entries'
+    /// magnitudes; the 10⁻⁵ is four times what some forty roundings of
+    /// `|M|·H²` can make).
+    pub(crate) fn ranges(&self) -> Option<Ranges> {
+        if !self.fast || self.tan_half <= 0.0 || self.grp.n < 2 {
+            return None;
+        }
+        let l = self.lin;
+        let inf = |v: [f32; 2]| v[0].abs().max(v[1].abs());
+        let gf = [self.grp.c[0] - l.p[0], self.grp.c[1] - l.p[1]];
+        let lv = [l.len * l.tau[0], l.len * l.tau[1]];
+        let e = 1e-6 * (inf(self.grp.c) + inf(l.p) + l.len);
+        let h = inf(gf) + inf(lv) + 2.0 * e;
+        if !(h <= 1e7 && e <= 1e6) {
+            return None;
+        }
+        let [sxx, sxy, syy] = self.grp.cov;
+        let err = |m_abs: f32| 1.01 * m_abs * (2.0 * e * (2.0 * h + e) + 1e-5 * h * h);
+        let dot = |a: [f32; 2], b: [f32; 2]| a[0] * b[0] + a[1] * b[1];
+        let along = |a: [f32; 2], b: [f32; 2]| {
+            sxx * a[0] * b[0] + sxy * (a[0] * b[1] + a[1] * b[0]) + syy * a[1] * b[1]
+        };
+        let perp = |a: [f32; 2], b: [f32; 2]| {
+            syy * a[0] * b[0] - sxy * (a[0] * b[1] + a[1] * b[0]) + sxx * a[1] * b[1]
+        };
+        let m_abs = sxx.abs() + 2.0 * sxy.abs() + syy.abs();
+        let d2 = Quad::new(dot(gf, gf), -2.0 * dot(gf, lv), dot(lv, lv), err(2.0));
+        let q_perp = Quad::new(perp(gf, gf), -2.0 * perp(gf, lv), perp(lv, lv), err(m_abs));
+        let q_along = Quad::new(
+            along(gf, gf),
+            -2.0 * along(gf, lv),
+            along(lv, lv),
+            err(m_abs),
+        );
+        Some(Ranges {
+            so: *self,
+            d2,
+            q_perp,
+            q_along,
+        })
+    }
+}
+
+/// One of the weight's terms along the path, `a + b·v + c·v²` in
+/// `v = u − f`, with a bound `err` on how far the computed term is from
+/// it anywhere on the path (see [`Standoff::ranges`]).
+#[derive(Clone, Copy, Debug)]
+struct Quad {
+    a: f32,
+    b: f32,
+    c: f32,
+    /// The vertex `−b / 2c` (NaN or infinite when `c = 0`).
+    vx: f32,
+    /// How far the computed vertex may be from the exact one, and a little.
+    tol: f32,
+    /// The value at the computed vertex, moved by what its offset from the
+    /// exact one can make (down for a minimum, up for a maximum).
+    qv: f32,
+    err: f32,
+}
+
+impl Quad {
+    fn new(a: f32, b: f32, c: f32, err: f32) -> Quad {
+        let vx = -b / (2.0 * c);
+        let tol = 1e-6 + 1e-5 * vx.abs();
+        let at = a + vx * (b + vx * c);
+        let qv = at - c * tol * tol;
+        Quad {
+            a,
+            b,
+            c,
+            vx,
+            tol,
+            qv,
+            err,
+        }
+    }
+
+    #[inline]
+    fn at(&self, v: f32) -> f32 {
+        self.a + v * (self.b + v * self.c)
+    }
+
+    /// `(lo, hi)`: bounds on the computed term at every `v` in `va..=vb`.
+    /// The extremes of a quadratic on an interval are at its ends or at
+    /// its vertex (a minimum when `c > 0`, a maximum when `c < 0`).
+    #[inline]
+    fn bounds(&self, va: f32, vb: f32) -> (f32, f32) {
+        let (q0, q1) = (self.at(va), self.at(vb));
+        let (mut lo, mut hi) = if q0 < q1 { (q0, q1) } else { (q1, q0) };
+        if va - self.tol <= self.vx && self.vx <= vb + self.tol {
+            if self.c > 0.0 {
+                lo = self.qv;
+            } else if self.c < 0.0 {
+                hi = self.qv;
+            }
+        }
+        (lo - self.err, hi + self.err)
+    }
+}
+
+/// Bounds on one stand-off weight over stretches of the path (from
+/// [`Standoff::ranges`]): the most a switch slot's step can score wherever
+/// the camera may be by then, without looking up the targets' intervals
+/// or scanning the bins.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Ranges {
+    so: Standoff,
+    d2: Quad,
+    q_perp: Quad,
+    q_along: Quad,
+}
+
+impl Ranges {
+    /// Bounds `(lo, hi)` on the terms as [`Standoff::terms`] computes them
+    /// at every parameter in `ua..=ub`; `None` where `d2` may reach 0 (the
+    /// weight's other branch) or anything is not finite.
+    #[inline]
+    fn terms(&self, ua: f32, ub: f32) -> Option<(Terms, Terms)> {
+        let f = self.so.lin.f;
+        let (va, vb) = (ua - f, ub - f);
+        let d2 = self.d2.bounds(va, vb);
+        let qp = self.q_perp.bounds(va, vb);
+        let qa = self.q_along.bounds(va, vb);
+        let lo = Terms {
+            d2: d2.0,
+            q_perp: qp.0,
+            q_along: qa.0,
+        };
+        let hi = Terms {
+            d2: d2.1,
+            q_perp: qp.1,
+            q_along: qa.1,
+        };
+        (d2.0 >= 1e-15 && d2.1 <= 1e15 && (qp.0 - qp.1 + qa.0 - qa.1).is_finite())
+            .then_some((lo, hi))
+    }
+
+    /// At least [`Standoff::weight`]`(u)` at every parameter `u` in
+    /// `ua..=ub`: the weight of the terms' bounds taken the way that raises
+    /// it (largest `d2`, smallest `Q`; see [`Standoff::weight_of`]); 1
+    /// where the bounds are not sure.
+    pub(crate) fn weight_max(&self, ua: f32, ub: f32) -> f32 {
+        let Some((lo, hi)) = self.terms(ua, ub) else {
+            return 1.0;
+        };
+        self.so.weight_of(Terms {
+            d2: hi.d2,
+            q_perp: lo.q_perp,
+            q_along: lo.q_along,
+        })
+    }
 }
 
 #[cfg(test)]
 mod tests {
-    //! `Standoff::below` and `Standoff::at_least` against the weight itself:
+    //! `Standoff::below`, `Standoff::at_least` and `Ranges::weight_max`
+    //! against the weight itself:
     //! whenever `below` says a bin may be skipped, `run · weight` as the scan
     //! computes it is below the best score, and whenever `at_least` says the
     //! weight reaches a level, it does — on random paths and groups from
@@ -295,72 +487,176 @@ mod tests {
     //! tests once skipped bins there that would have won), with the best
     //! score placed within a percent of the bin's own score to press on the
     //! margin.
+    extern crate std;
     use super::super::test_rng::Rng;
     use super::*;
+    use std::vec::Vec;
+
+    /// A random stand-off: half the cases at the scale of a map in cells,
+    /// half at any scale from 10⁻¹⁴ to 10¹⁴ world units per cell (where the
+    /// terms overflow or underflow and the weight must be computed); the
+    /// scale `k` with it.
+    fn random_standoff(rng: &mut Rng, case: u32) -> (Standoff, f32) {
+        // Half the cases at the scale of a map in cells, half at any
+        // scale from 10⁻¹⁴ to 10¹⁴ world units per cell (where the
+        // terms overflow or underflow and the weight must be computed).
+        let k = if case.is_multiple_of(2) {
+            1.0
+        } else {
+            10f32.powf(28.0 * rng.f() - 14.0)
+        };
+        let a = core::f32::consts::TAU * rng.f();
+        let lin = Lin {
+            f: rng.f(),
+            p: [100.0 * k * rng.f(), 100.0 * k * rng.f()],
+            tau: [libm::cosf(a), libm::sinf(a)],
+            len: k * (10.0 + 300.0 * rng.f()),
+        };
+        // Variances along two axes, from equal to 10⁻⁴ apart (and,
+        // now and then, a group on a line).
+        let thin = if case.is_multiple_of(97) {
+            0.0
+        } else {
+            10f32.powf(-4.0 * rng.f())
+        };
+        let (big, thin) = (k * k * (0.5 + 40.0 * rng.f()), thin);
+        let b = core::f32::consts::TAU * rng.f();
+        let (c, s) = (libm::cosf(b), libm::sinf(b));
+        let (l1, l2) = (big, big * thin);
+        let cov = [
+            l1 * c * c + l2 * s * s,
+            (l1 - l2) * c * s,
+            l1 * s * s + l2 * c * c,
+        ];
+        let so = Standoff::new(
+            lin,
+            Group {
+                c: [
+                    lin.p[0] + 30.0 * k * (rng.f() - 0.5),
+                    lin.p[1] + 30.0 * k * (rng.f() - 0.5),
+                ],
+                cov,
+                n: 2 + (rng.next() % 50) as u32,
+            },
+            if case.is_multiple_of(2) {
+                0.1 + 2.0 * rng.f()
+            } else {
+                10f32.powf(8.0 * rng.f() - 4.0)
+            },
+        );
+        (so, k)
+    }
+
+    /// The bounds over a stretch of the path against the weight itself:
+    /// the terms' bounds hold, and `weight_max` is at least the weight, at
+    /// every bin centre of the stretch, at its ends and at random points
+    /// in it — on the random stand-offs above, with stretches of 1 to 128
+    /// bins placed mostly around the group (where the weight is low) and
+    /// ends anywhere (the switch slots' reach is not on bin centres). The
+    /// bound must also be useful: below 1, and within 5 % of the largest
+    /// weight found, in many cases at the scale of a map in cells.
+    #[test]
+    fn weight_max_bounds_the_weight_over_the_stretch() {
+        let mut rng = Rng(0x6a09_e667_f3bc_c908);
+        let b = super::super::BINS;
+        let centre = |j: usize| (j as f32 + 0.5) / b as f32;
+        let (mut bounded, mut low, mut tight) = (0u32, 0u32, 0u32);
+        for case in 0..100_000 {
+            let (so, k) = random_standoff(&mut rng, case);
+            // Around the linearisation point (where the group is) or anywhere.
+            let mid = if case.is_multiple_of(3) {
+                rng.f()
+            } else {
+                so.lin.f + 20.0 * k * (rng.f() - 0.5) / so.lin.len
+            };
+            let width = [1, 2, 4, 8, 8, 16, 40, 128][(rng.next() % 8) as usize];
+            let a = ((mid * b as f32) as i64 - width / 2).clamp(0, b as i64 - 1) as usize;
+            let z = (a + width as usize - 1).min(b - 1);
+            let (ua, uz) = if case.is_multiple_of(2) {
+                (centre(a), centre(z))
+            } else {
+                // Ends inside the bins beyond the first and last centre.
+                let e = 1.0 / b as f32;
+                (
+                    (centre(a) - e * rng.f()).max(0.0),
+                    (centre(z) + e * rng.f()).min(1.0),
+                )
+            };
+            let mut us: Vec<f32> = (a..=z)
+                .map(centre)
+                .filter(|u| (ua..=uz).contains(u))
+                .collect();
+            us.push(ua);
+            us.push(uz);
+            for _ in 0..4 {
+                us.push(ua + (uz - ua) * rng.f());
+            }
+            let Some(rg) = so.ranges() else {
+                continue;
+            };
+            if let Some((lo, hi)) = rg.terms(ua, uz) {
+                for &u in &us {
+                    let t = so.terms(u);
+                    assert!(
+                        lo.d2 <= t.d2 && t.d2 <= hi.d2,
+                        "case {case}: d2 {} outside {}..{} ({so:?}, {ua}..={uz}, u {u})",
+                        t.d2,
+                        lo.d2,
+                        hi.d2
+                    );
+                    assert!(
+                        lo.q_perp <= t.q_perp && t.q_perp <= hi.q_perp,
+                        "case {case}: q_perp {} outside {}..{} ({so:?}, {ua}..={uz}, u {u})",
+                        t.q_perp,
+                        lo.q_perp,
+                        hi.q_perp
+                    );
+                    assert!(
+                        lo.q_along <= t.q_along && t.q_along <= hi.q_along,
+                        "case {case}: q_along {} outside {}..{} ({so:?}, {ua}..={uz}, u {u})",
+                        t.q_along,
+                        lo.q_along,
+                        hi.q_along
+                    );
+                }
+                bounded += u32::from(k == 1.0);
+            }
+            let wm = rg.weight_max(ua, uz);
+            let mut seen = 0f32;
+            for &u in &us {
+                let w = so.weight(u);
+                assert!(
+                    w <= wm,
+                    "case {case}: weight {w} at {u} above the bound {wm} ({so:?}, {ua}..={uz})"
+                );
+                seen = seen.max(w);
+            }
+            low += u32::from(k == 1.0 && wm < 1.0);
+            tight += u32::from(k == 1.0 && wm < 1.0 && wm <= 1.05 * seen);
+        }
+        assert!(
+            bounded > 30_000 && low > 3_000 && tight > 1_000,
+            "{bounded} {low} {tight}"
+        );
+    }
 
     #[test]
     fn below_and_at_least_agree_with_the_weight() {
         let mut rng = Rng(0x2545_f491_4f6c_dd1d);
         let (mut skipped, mut near, mut inside, mut sure) = (0u32, 0u32, 0u32, 0u32);
         for case in 0..400_000 {
-            // Half the cases at the scale of a map in cells, half at any
-            // scale from 10⁻¹⁴ to 10¹⁴ world units per cell (where the
-            // terms overflow or underflow and the weight must be computed).
-            let k = if case % 2 == 0 {
-                1.0
-            } else {
-                10f32.powf(28.0 * rng.f() - 14.0)
-            };
-            let a = core::f32::consts::TAU * rng.f();
-            let lin = Lin {
-                f: rng.f(),
-                p: [100.0 * k * rng.f(), 100.0 * k * rng.f()],
-                tau: [libm::cosf(a), libm::sinf(a)],
-                len: k * (10.0 + 300.0 * rng.f()),
-            };
-            // Variances along two axes, from equal to 10⁻⁴ apart (and,
-            // now and then, a group on a line).
-            let thin = if case % 97 == 0 {
-                0.0
-            } else {
-                10f32.powf(-4.0 * rng.f())
-            };
-            let (big, thin) = (k * k * (0.5 + 40.0 * rng.f()), thin);
-            let b = core::f32::consts::TAU * rng.f();
-            let (c, s) = (libm::cosf(b), libm::sinf(b));
-            let (l1, l2) = (big, big * thin);
-            let cov = [
-                l1 * c * c + l2 * s * s,
-                (l1 - l2) * c * s,
-                l1 * s * s + l2 * c * c,
-            ];
-            let so = Standoff::new(
-                lin,
-                Group {
-                    c: [
-                        lin.p[0] + 30.0 * k * (rng.f() - 0.5),
-                        lin.p[1] + 30.0 * k * (rng.f() - 0.5),
-                    ],
-                    cov,
-                    n: 2 + (rng.next() % 50) as u32,
-                },
-                if case % 2 == 0 {
-                    0.1 + 2.0 * rng.f()
-                } else {
-                    10f32.powf(8.0 * rng.f() - 4.0)
-                },
-            );
+            let (so, k) = random_standoff(&mut rng, case);
             let u = rng.f();
             let run = (1 + rng.next() % 100) as f32;
             let w = so.weight(u);
             let score = run * w;
             // Mostly just around the bin's own score, sometimes anywhere.
-            let best = if case % 4 == 0 {
+            let best = if case.is_multiple_of(4) {
                 run * rng.f()
             } else {
                 score * (1.0 + 0.02 * (rng.f() - 0.5))
             };
-            let level = if case % 3 == 0 {
+            let level = if case.is_multiple_of(3) {
                 0.9 * w
             } else {
                 w * (1.0 + 0.02 * (rng.f() - 0.5))
