@@ -870,8 +870,15 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         let mut score = 0;
         let n = self.st.n;
         let h = self.st.h;
-        // What each step can add at most (only needed against `need`).
+        // What each step can add at most (only needed against `need`, and
+        // not when the counts alone already fall short of it).
         let mut most = [0u16; H];
+        let counts: u32 = self.st.cnt.get(c).map_or(0, |row| {
+            row.iter().take(h).skip(from).map(|&v| u32::from(v)).sum()
+        });
+        if from < h && need.is_some_and(|t| counts <= t) {
+            return (from, 0);
+        }
         if need.is_some() {
             for (i, m) in most.iter_mut().enumerate().take(h).skip(from) {
                 *m = self.step_most(c, i, r0, d, i + 1 - from);
@@ -915,9 +922,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// score and at least 1 (a step that meets any interval counts once).
     /// Each step's window is the last sub-interval widened by `d`, so the
     /// camera is within `k·d` of `r0` (widened by far more than the
-    /// windows' rounding); [`super::standoff::Ranges::weight_max`] bounds
-    /// the weight there.
-    /// Without a stand-off, the count.
+    /// windows' rounding); [`Standoff::weight_max`] bounds the weight
+    /// there. Without a stand-off, the count.
     fn step_most(&self, c: usize, i: usize, r0: (f32, f32), d: f32, k: usize) -> u16 {
         let cnt = self
             .st
@@ -929,12 +935,11 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         if cnt == 0 {
             return 0;
         }
-        let Some(rg) = self.standoff(c, i).ranges() else {
-            return cnt;
-        };
         let k = k as f32;
         let r = k * d * (1.0 + 1e-5) + 1e-6 * k;
-        let w = rg.weight_max((r0.0 - r).max(0.0), (r0.1 + r).min(1.0));
+        let w = self
+            .standoff(c, i)
+            .weight_max((r0.0 - r).max(0.0), (r0.1 + r).min(1.0));
         // The weight is at most 1, so this is at most the count.
         round_count(f32::from(cnt) * w).clamp(1, u32::from(cnt)) as u16
     }
@@ -1649,9 +1654,10 @@ mod tests {
     //! The switch-slot mask against looking every target up: a test build
     //! of `fill_slot_step` also reads the entries of every target the mask
     //! skips and counts those that had one for the slot (there must be
-    //! none), over the firmware's scenario with horizons 1, 2, 7 and 20
-    //! (`Planner<16, 20>`) and 24 (`Planner<16, 24>`, whose steps from
-    //! [`MASK_STEPS`] on the mask does not hold and are always looked up).
+    //! none), over the firmware's scenario (`Planner<16, _>`) and a spread
+    //! group (`Planner<32, _>`) with horizons 1, 2, 7 and 20 (`H` = 20) and
+    //! 24 (`H` = 24, whose steps from [`MASK_STEPS`] on the mask does not
+    //! hold and are always looked up).
     extern crate std;
     use super::super::memory::MASK_STEPS;
     use super::super::test_rng::Rng;
@@ -1662,8 +1668,8 @@ mod tests {
     use std::vec::Vec;
 
     std::thread_local! {
-        /// Targets the mask skipped, skipped ones that had an entry, and
-        /// lookups at steps past the mask.
+        /// Targets the mask skipped, skipped ones that had an entry,
+        /// lookups at steps past the mask, and all lookups.
         static AUDIT: Cell<[u64; 4]> = const { Cell::new([0; 4]) };
     }
 

@@ -256,7 +256,7 @@ impl Standoff {
     /// least two). Every step is a correctly rounded operation monotone in
     /// each term, so the result never decreases with `d2` and never
     /// increases with `q_perp` or `q_along` (for `d2 > 0`): the weight
-    /// of bounds on the terms bounds the weight ([`Ranges::weight_max`]).
+    /// of bounds on the terms bounds the weight ([`Standoff::weight_max`]).
     #[inline]
     fn weight_of(&self, t: Terms) -> f32 {
         let Terms {
@@ -307,37 +307,47 @@ impl Standoff {
         w.max(floor)
     }
 
-    /// The terms as quadratics along the path, for bounds on the weight
-    /// over a stretch of it ([`Ranges`]); `None` without a stand-off, or
-    /// where the division-free tests would not decide either (see
-    /// [`Self::safe_terms`]).
+    /// Bounds `(lo, hi)` on the terms as [`Self::terms`] computes them at
+    /// every parameter `u` in `ua..=ub` (`0 ≤ ua ≤ ub ≤ 1`), so one test
+    /// can speak for a whole stretch of the path; `None` without a
+    /// stand-off, where the division-free tests would not decide either
+    /// (see [`Self::safe_terms`]), or where `d2` may reach 0.
     ///
-    /// On the exact line, `g(v) = (c − p) − v·len·τ` with `v = u − f`, and
-    /// each term is `q(v) = gᵀMg` for a fixed `M` (the identity, Σ, and
-    /// Σ's adjugate for `Q⊥`): `q(v) = a + b·v + c·v²`. The computed terms
-    /// differ from that by the rounding of the point, of the offset and of
-    /// the products, and the coefficients by their own rounding; with
-    /// `e` = 10⁻⁶ of the largest coordinate involved (six roundings of it
-    /// bound the point's and the offset's error in each coordinate) and
-    /// `H` a bound on `|g|∞` over the path, the whole difference is at
-    /// most `|M|·(2e·(2H + e) + 10⁻⁵·H²)` (`|M|` the sum of the entries'
-    /// magnitudes; the 10⁻⁵ is four times what some forty roundings of
-    /// `|M|·H²` can make).
-    pub(crate) fn ranges(&self) -> Option<Ranges> {
+    /// On the exact line, `g(u) = g(ua) − (u − ua)·len·τ`, and each term is
+    /// `q = gᵀMg` for a fixed `M` (the identity, Σ, and Σ's adjugate for
+    /// `Q⊥`): with `v = u − ua` in `[0, ub − ua]`, `q(v) = a + b·v + c·v²`,
+    /// whose extremes on the stretch are at its ends or its vertex
+    /// ([`Quad`]). The computed terms differ from that by the rounding of
+    /// the point, of the offset and of the products, and the coefficients
+    /// (taken from the offset at `ua` as computed) by theirs. With `e` =
+    /// 10⁻⁶ of the largest coordinate involved (six roundings of it bound
+    /// the point's and the offset's error in each coordinate) and `H` a
+    /// bound on `|g|∞` over the stretch, the whole difference is at most
+    /// `|M|·(3e·(2H + e) + 10⁻⁵·H²)` (`|M|` the sum of the entries'
+    /// magnitudes; the 10⁻⁵ is four times what some forty-five roundings of
+    /// `|M|·H²` can make). `H` is the stretch's, not the path's, so the
+    /// bounds stay tight next to the group. `Q⊥` must be at least 10⁻³⁰
+    /// (as in [`Self::safe_terms`]): below it the products' underflow, an
+    /// absolute error, is no longer small against `|M|·H²`.
+    fn term_bounds(&self, ua: f32, ub: f32) -> Option<(Terms, Terms)> {
         if !self.fast || self.tan_half <= 0.0 || self.grp.n < 2 {
+            return None;
+        }
+        if !(0.0 <= ua && ua <= ub && ub <= 1.0) {
             return None;
         }
         let l = self.lin;
         let inf = |v: [f32; 2]| v[0].abs().max(v[1].abs());
-        let gf = [self.grp.c[0] - l.p[0], self.grp.c[1] - l.p[1]];
+        let g0 = self.offset(ua);
         let lv = [l.len * l.tau[0], l.len * l.tau[1]];
+        let span = ub - ua;
         let e = 1e-6 * (inf(self.grp.c) + inf(l.p) + l.len);
-        let h = inf(gf) + inf(lv) + 2.0 * e;
+        let h = inf(g0) + span * inf(lv) * (1.0 + 1e-6) + 2.0 * e;
         if !(h <= 1e7 && e <= 1e6) {
             return None;
         }
         let [sxx, sxy, syy] = self.grp.cov;
-        let err = |m_abs: f32| 1.01 * m_abs * (2.0 * e * (2.0 * h + e) + 1e-5 * h * h);
+        let err = |m_abs: f32| 1.01 * m_abs * (3.0 * e * (2.0 * h + e) + 1e-5 * h * h);
         let dot = |a: [f32; 2], b: [f32; 2]| a[0] * b[0] + a[1] * b[1];
         let along = |a: [f32; 2], b: [f32; 2]| {
             sxx * a[0] * b[0] + sxy * (a[0] * b[1] + a[1] * b[0]) + syy * a[1] * b[1]
@@ -346,104 +356,12 @@ impl Standoff {
             syy * a[0] * b[0] - sxy * (a[0] * b[1] + a[1] * b[0]) + sxx * a[1] * b[1]
         };
         let m_abs = sxx.abs() + 2.0 * sxy.abs() + syy.abs();
-        let d2 = Quad::new(dot(gf, gf), -2.0 * dot(gf, lv), dot(lv, lv), err(2.0));
-        let q_perp = Quad::new(perp(gf, gf), -2.0 * perp(gf, lv), perp(lv, lv), err(m_abs));
-        let q_along = Quad::new(
-            along(gf, gf),
-            -2.0 * along(gf, lv),
-            along(lv, lv),
-            err(m_abs),
-        );
-        Some(Ranges {
-            so: *self,
-            d2,
-            q_perp,
-            q_along,
-        })
-    }
-}
-
-/// One of the weight's terms along the path, `a + b·v + c·v²` in
-/// `v = u − f`, with a bound `err` on how far the computed term is from
-/// it anywhere on the path (see [`Standoff::ranges`]).
-#[derive(Clone, Copy, Debug)]
-struct Quad {
-    a: f32,
-    b: f32,
-    c: f32,
-    /// The vertex `−b / 2c` (NaN or infinite when `c = 0`).
-    vx: f32,
-    /// How far the computed vertex may be from the exact one, and a little.
-    tol: f32,
-    /// The value at the computed vertex, moved by what its offset from the
-    /// exact one can make (down for a minimum, up for a maximum).
-    qv: f32,
-    err: f32,
-}
-
-impl Quad {
-    fn new(a: f32, b: f32, c: f32, err: f32) -> Quad {
-        let vx = -b / (2.0 * c);
-        let tol = 1e-6 + 1e-5 * vx.abs();
-        let at = a + vx * (b + vx * c);
-        let qv = at - c * tol * tol;
-        Quad {
-            a,
-            b,
-            c,
-            vx,
-            tol,
-            qv,
-            err,
-        }
-    }
-
-    #[inline]
-    fn at(&self, v: f32) -> f32 {
-        self.a + v * (self.b + v * self.c)
-    }
-
-    /// `(lo, hi)`: bounds on the computed term at every `v` in `va..=vb`.
-    /// The extremes of a quadratic on an interval are at its ends or at
-    /// its vertex (a minimum when `c > 0`, a maximum when `c < 0`).
-    #[inline]
-    fn bounds(&self, va: f32, vb: f32) -> (f32, f32) {
-        let (q0, q1) = (self.at(va), self.at(vb));
-        let (mut lo, mut hi) = if q0 < q1 { (q0, q1) } else { (q1, q0) };
-        if va - self.tol <= self.vx && self.vx <= vb + self.tol {
-            if self.c > 0.0 {
-                lo = self.qv;
-            } else if self.c < 0.0 {
-                hi = self.qv;
-            }
-        }
-        (lo - self.err, hi + self.err)
-    }
-}
-
-/// Bounds on one stand-off weight over stretches of the path (from
-/// [`Standoff::ranges`]): the most a switch slot's step can score wherever
-/// the camera may be by then, without looking up the targets' intervals
-/// or scanning the bins.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Ranges {
-    so: Standoff,
-    d2: Quad,
-    q_perp: Quad,
-    q_along: Quad,
-}
-
-impl Ranges {
-    /// Bounds `(lo, hi)` on the terms as [`Standoff::terms`] computes them
-    /// at every parameter in `ua..=ub`; `None` where `d2` may reach 0 (the
-    /// weight's other branch) or anything is not finite.
-    #[inline]
-    fn terms(&self, ua: f32, ub: f32) -> Option<(Terms, Terms)> {
-        let f = self.so.lin.f;
-        let (va, vb) = (ua - f, ub - f);
-        let d2 = self.d2.bounds(va, vb);
-        let qp = self.q_perp.bounds(va, vb);
-        let qa = self.q_along.bounds(va, vb);
+        let quad = |q: &dyn Fn([f32; 2], [f32; 2]) -> f32, m: f32| {
+            Quad::new(q(g0, g0), -2.0 * q(g0, lv), q(lv, lv), err(m)).bounds(span)
+        };
+        let d2 = quad(&dot, 2.0);
+        let qp = quad(&perp, m_abs);
+        let qa = quad(&along, m_abs);
         let lo = Terms {
             d2: d2.0,
             q_perp: qp.0,
@@ -454,23 +372,67 @@ impl Ranges {
             q_perp: qp.1,
             q_along: qa.1,
         };
-        (d2.0 >= 1e-15 && d2.1 <= 1e15 && (qp.0 - qp.1 + qa.0 - qa.1).is_finite())
+        (d2.0 >= 1e-15 && d2.1 <= 1e15 && qp.0 >= 1e-30 && (qp.1 + qa.0 + qa.1).is_finite())
             .then_some((lo, hi))
     }
 
-    /// At least [`Standoff::weight`]`(u)` at every parameter `u` in
-    /// `ua..=ub`: the weight of the terms' bounds taken the way that raises
-    /// it (largest `d2`, smallest `Q`; see [`Standoff::weight_of`]); 1
-    /// where the bounds are not sure.
+    /// At least [`Self::weight`]`(u)` at every parameter `u` in `ua..=ub`
+    /// (`0 ≤ ua ≤ ub ≤ 1`): the weight of the terms' bounds taken the way
+    /// that raises it (largest `d2`, smallest `Q`; see [`Self::weight_of`]),
+    /// or 1 where the bounds are not sure.
     pub(crate) fn weight_max(&self, ua: f32, ub: f32) -> f32 {
-        let Some((lo, hi)) = self.terms(ua, ub) else {
+        let Some((lo, hi)) = self.term_bounds(ua, ub) else {
             return 1.0;
         };
-        self.so.weight_of(Terms {
+        self.weight_of(Terms {
             d2: hi.d2,
             q_perp: lo.q_perp,
             q_along: lo.q_along,
         })
+    }
+}
+
+/// One of the weight's terms along a stretch of the path, `a + b·v + c·v²`
+/// in `v = u − ua`, with a bound `err` on how far the computed term is from
+/// it on the stretch (see [`Standoff::term_bounds`]).
+#[derive(Clone, Copy, Debug)]
+struct Quad {
+    a: f32,
+    b: f32,
+    c: f32,
+    err: f32,
+}
+
+impl Quad {
+    fn new(a: f32, b: f32, c: f32, err: f32) -> Quad {
+        Quad { a, b, c, err }
+    }
+
+    fn at(&self, v: f32) -> f32 {
+        self.a + v * (self.b + v * self.c)
+    }
+
+    /// `(lo, hi)`: bounds on the computed term at every `v` in `0..=span`.
+    /// The extremes of a quadratic on an interval are at its ends or at
+    /// its vertex `−b / 2c` (a minimum when `c > 0`, a maximum when
+    /// `c < 0`); the computed vertex is within `tol` of the exact one, and
+    /// its value is moved by what that offset can make.
+    fn bounds(&self, span: f32) -> (f32, f32) {
+        let (q0, q1) = (self.at(0.0), self.at(span));
+        let (mut lo, mut hi) = if q0 < q1 { (q0, q1) } else { (q1, q0) };
+        if self.c != 0.0 {
+            let vx = -self.b / (2.0 * self.c);
+            let tol = 1e-6 + 1e-5 * vx.abs();
+            if -tol <= vx && vx <= span + tol {
+                let qv = self.at(vx) - self.c * tol * tol;
+                if self.c > 0.0 {
+                    lo = qv;
+                } else {
+                    hi = qv;
+                }
+            }
+        }
+        (lo - self.err, hi + self.err)
     }
 }
 
@@ -497,9 +459,6 @@ mod tests {
     /// terms overflow or underflow and the weight must be computed); the
     /// scale `k` with it.
     fn random_standoff(rng: &mut Rng, case: u32) -> (Standoff, f32) {
-        // Half the cases at the scale of a map in cells, half at any
-        // scale from 10⁻¹⁴ to 10¹⁴ world units per cell (where the
-        // terms overflow or underflow and the weight must be computed).
         let k = if case.is_multiple_of(2) {
             1.0
         } else {
@@ -547,6 +506,57 @@ mod tests {
         (so, k)
     }
 
+    /// Checks the terms' bounds and `weight_max` over `ua..=uz` against the
+    /// weight at every bin centre of the stretch, its ends and random points
+    /// in it; returns `(bounded, weight_max, the largest weight found)`.
+    fn check_stretch(
+        so: &Standoff,
+        ua: f32,
+        uz: f32,
+        rng: &mut Rng,
+        what: &dyn Fn() -> std::string::String,
+    ) -> (bool, f32, f32) {
+        let b = super::super::BINS;
+        let mut us: Vec<f32> = (0..b)
+            .map(|j| (j as f32 + 0.5) / b as f32)
+            .filter(|u| (ua..=uz).contains(u))
+            .collect();
+        us.push(ua);
+        us.push(uz);
+        for _ in 0..4 {
+            us.push((ua + (uz - ua) * rng.f()).clamp(ua, uz));
+        }
+        let bounds = so.term_bounds(ua, uz);
+        if let Some((lo, hi)) = bounds {
+            for &u in &us {
+                let t = so.terms(u);
+                for (name, l, v, h) in [
+                    ("d2", lo.d2, t.d2, hi.d2),
+                    ("q_perp", lo.q_perp, t.q_perp, hi.q_perp),
+                    ("q_along", lo.q_along, t.q_along, hi.q_along),
+                ] {
+                    assert!(
+                        l <= v && v <= h,
+                        "{}: {name} {v} outside {l}..{h} at u {u}",
+                        what()
+                    );
+                }
+            }
+        }
+        let wm = so.weight_max(ua, uz);
+        let mut seen = 0f32;
+        for &u in &us {
+            let w = so.weight(u);
+            assert!(
+                w <= wm,
+                "{}: weight {w} at {u} above the bound {wm}",
+                what()
+            );
+            seen = seen.max(w);
+        }
+        (bounds.is_some(), wm, seen)
+    }
+
     /// The bounds over a stretch of the path against the weight itself:
     /// the terms' bounds hold, and `weight_max` is at least the weight, at
     /// every bin centre of the stretch, at its ends and at random points
@@ -582,55 +592,9 @@ mod tests {
                     (centre(z) + e * rng.f()).min(1.0),
                 )
             };
-            let mut us: Vec<f32> = (a..=z)
-                .map(centre)
-                .filter(|u| (ua..=uz).contains(u))
-                .collect();
-            us.push(ua);
-            us.push(uz);
-            for _ in 0..4 {
-                us.push(ua + (uz - ua) * rng.f());
-            }
-            let Some(rg) = so.ranges() else {
-                continue;
-            };
-            if let Some((lo, hi)) = rg.terms(ua, uz) {
-                for &u in &us {
-                    let t = so.terms(u);
-                    assert!(
-                        lo.d2 <= t.d2 && t.d2 <= hi.d2,
-                        "case {case}: d2 {} outside {}..{} ({so:?}, {ua}..={uz}, u {u})",
-                        t.d2,
-                        lo.d2,
-                        hi.d2
-                    );
-                    assert!(
-                        lo.q_perp <= t.q_perp && t.q_perp <= hi.q_perp,
-                        "case {case}: q_perp {} outside {}..{} ({so:?}, {ua}..={uz}, u {u})",
-                        t.q_perp,
-                        lo.q_perp,
-                        hi.q_perp
-                    );
-                    assert!(
-                        lo.q_along <= t.q_along && t.q_along <= hi.q_along,
-                        "case {case}: q_along {} outside {}..{} ({so:?}, {ua}..={uz}, u {u})",
-                        t.q_along,
-                        lo.q_along,
-                        hi.q_along
-                    );
-                }
-                bounded += u32::from(k == 1.0);
-            }
-            let wm = rg.weight_max(ua, uz);
-            let mut seen = 0f32;
-            for &u in &us {
-                let w = so.weight(u);
-                assert!(
-                    w <= wm,
-                    "case {case}: weight {w} at {u} above the bound {wm} ({so:?}, {ua}..={uz})"
-                );
-                seen = seen.max(w);
-            }
+            let what = || std::format!("case {case} ({so:?}, {ua}..={uz})");
+            let (ok, wm, seen) = check_stretch(&so, ua, uz, &mut rng, &what);
+            bounded += u32::from(k == 1.0 && ok);
             low += u32::from(k == 1.0 && wm < 1.0);
             tight += u32::from(k == 1.0 && wm < 1.0 && wm <= 1.05 * seen);
         }
@@ -638,6 +602,100 @@ mod tests {
             bounded > 30_000 && low > 3_000 && tight > 1_000,
             "{bounded} {low} {tight}"
         );
+    }
+
+    /// Harder cases for the bounds: a group whose spread is tiny against
+    /// its distance at world scales down to 10⁻⁸ (the products underflow;
+    /// regression: before `Q⊥ ≥ 10⁻³⁰` was required, a weight of 0.88646
+    /// lay above a bound of 0.88627 in the first case below), groups on a
+    /// line, the centroid on the path, and coordinates 10² to 10⁶ from the
+    /// origin.
+    #[test]
+    fn weight_max_holds_where_the_terms_underflow_or_cancel() {
+        let tau = [-0.921_535_25f32, -0.388_294_76];
+        let so = Standoff::new(
+            Lin {
+                f: 0.784_701_4,
+                p: [1.999_038_8e-8, 1.681_423_9e-8],
+                tau,
+                len: 2.025_558_4e-8,
+            },
+            Group {
+                c: [-9.304_909e-9, 6.144_867e-8],
+                cov: [1.510_096_3e-27, -7.340_646e-29, 6.032_702e-29],
+                n: 5,
+            },
+            1.195_163_5e-6,
+        );
+        let mut rng = Rng(0xbb67_ae85_84ca_a73b);
+        check_stretch(&so, 0.624_603_45, 0.654_501_56, &mut rng, &|| {
+            "regression".into()
+        });
+        let mut checked = 0u32;
+        for case in 0..60_000u32 {
+            let family = case % 4;
+            let k = match family {
+                0 => 10f32.powf(-8.0 - 4.0 * rng.f()),
+                _ => 1.0,
+            };
+            let a = core::f32::consts::TAU * rng.f();
+            let off = if family == 3 {
+                10f32.powf(2.0 + 4.0 * rng.f())
+            } else {
+                0.0
+            };
+            let lin = Lin {
+                f: rng.f(),
+                p: [off + 100.0 * k * rng.f(), off + 100.0 * k * rng.f()],
+                tau: [libm::cosf(a), libm::sinf(a)],
+                len: k * (10.0 + 300.0 * rng.f()),
+            };
+            // Spread: tiny against the distance (family 0), on a line or
+            // nearly (1), ordinary (2, 3).
+            let sigma = match family {
+                0 => k * 10f32.powf(-6.0 * rng.f()),
+                _ => k * (0.5 + 4.0 * rng.f()),
+            };
+            let thin = match family {
+                1 => [0.0, 1e-8, 1e-6][(rng.next() % 3) as usize],
+                _ => 10f32.powf(-3.0 * rng.f()),
+            };
+            let bb = core::f32::consts::TAU * rng.f();
+            let (cb, sb) = (libm::cosf(bb), libm::sinf(bb));
+            let (l1, l2) = (sigma * sigma, sigma * sigma * thin);
+            let cov = [
+                l1 * cb * cb + l2 * sb * sb,
+                (l1 - l2) * cb * sb,
+                l1 * sb * sb + l2 * cb * cb,
+            ];
+            // The centroid on the path (family 2 half the time) or near it.
+            let uc = rng.f();
+            let on = lin.p;
+            let base = [
+                on[0] + (uc - lin.f) * lin.len * lin.tau[0],
+                on[1] + (uc - lin.f) * lin.len * lin.tau[1],
+            ];
+            let d = if family == 2 && rng.next().is_multiple_of(2) {
+                0.0
+            } else {
+                3.0 * sigma.max(k) * rng.f()
+            };
+            let c = [base[0] - d * lin.tau[1], base[1] + d * lin.tau[0]];
+            let tan_half = if family == 0 {
+                (sigma / k.max(1e-30)) * (0.5 + rng.f())
+            } else {
+                0.1 + 2.0 * rng.f()
+            };
+            let so = Standoff::new(lin, Group { c, cov, n: 5 }, tan_half);
+            let w = [1usize, 4, 16, 128][(rng.next() % 4) as usize] as f32 / 128.0;
+            let ua = (uc - w * rng.f()).clamp(0.0, 1.0);
+            let uz = (ua + w).min(1.0);
+            let what = || std::format!("family {family} case {case} ({so:?}, {ua}..={uz})");
+            let (ok, _, _) = check_stretch(&so, ua, uz, &mut rng, &what);
+            checked += u32::from(ok);
+        }
+        // The families must reach the bounds (not only fall back to 1).
+        assert!(checked > 10_000, "{checked}");
     }
 
     #[test]
