@@ -438,7 +438,7 @@ impl Quad {
 
 #[cfg(test)]
 mod tests {
-    //! `Standoff::below`, `Standoff::at_least` and `Ranges::weight_max`
+    //! `Standoff::below`, `Standoff::at_least` and `Standoff::weight_max`
     //! against the weight itself:
     //! whenever `below` says a bin may be skipped, `run · weight` as the scan
     //! computes it is below the best score, and whenever `at_least` says the
