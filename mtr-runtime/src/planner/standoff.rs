@@ -62,6 +62,9 @@ pub(crate) struct Group {
     pub(crate) n: u32,
 }
 
+/// Parameters [`Standoff::at_least_lanes`] tests at once.
+pub(crate) const LANES: usize = 8;
+
 pub(crate) const GROUP0: Group = Group {
     c: [0.0; 2],
     cov: [0.0; 3],
@@ -233,6 +236,47 @@ impl Standoff {
         let depth = d4 - 4.0 * q_along - 1e-5 * d4;
         let t2 = self.tan_half * self.tan_half;
         depth > 0.0 && depth * t2 >= v * v * 5.76 * q_perp
+    }
+
+    /// [`Self::at_least`] at the [`LANES`] parameters `from + (k + 1)·step`
+    /// at once, as a bit mask (bit `k` for the `k`-th): the same terms and comparisons in the same
+    /// order, with the branches folded into the mask, so each bit is
+    /// `at_least(us[k], level)` exactly and the loop can run on vector
+    /// lanes.
+    #[inline]
+    pub(crate) fn at_least_lanes(&self, from: f32, step: f32, level: f32) -> u32 {
+        const MARGIN: f32 = 1.0 + 1e-3;
+        if self.tan_half <= 0.0 || self.grp.n < 2 {
+            return if level <= 1.0 { (1 << LANES) - 1 } else { 0 };
+        }
+        if !(level <= 0.9) || !self.fast {
+            return 0;
+        }
+        let v = level * MARGIN;
+        let rest = v - 0.02;
+        let t2 = self.tan_half * self.tan_half;
+        let l = self.lin;
+        let [sxx, sxy, syy] = self.grp.cov;
+        let mut mask = 0u32;
+        for k in 0..LANES {
+            // `terms`, spelled out so the lanes stay in vector registers.
+            let u = from + (k as f32 + 1.0) * step;
+            let gx = self.grp.c[0] - (l.p[0] + (u - l.f) * l.len * l.tau[0]);
+            let gy = self.grp.c[1] - (l.p[1] + (u - l.f) * l.len * l.tau[1]);
+            let d2 = gx * gx + gy * gy;
+            let q_perp = sxx * gy * gy - 2.0 * sxy * gx * gy + syy * gx * gx;
+            let q_along = sxx * gx * gx + 2.0 * sxy * gx * gy + syy * gy * gy;
+            let safe = (1e-15..=1e15).contains(&d2) & (q_perp >= 1e-30);
+            let d4 = d2 * d2;
+            let floor = (rest <= 0.0)
+                | ((q_along > 0.0)
+                    & (rest <= 0.03)
+                    & (d4 * 0.03 * 0.03 >= 4.0 * q_along * rest * rest));
+            let depth = d4 - 4.0 * q_along - 1e-5 * d4;
+            let cone = (depth > 0.0) & (depth * t2 >= v * v * 5.76 * q_perp);
+            mask |= u32::from(safe & (floor | cone)) << k;
+        }
+        mask
     }
 
     /// Share (0..1] of the group's width that fits in the view cone from the
@@ -696,6 +740,48 @@ mod tests {
         }
         // The families must reach the bounds (not only fall back to 1).
         assert!(checked > 10_000, "{checked}");
+    }
+
+    /// `at_least_lanes` against `at_least` lane by lane, bit for bit, on
+    /// the random stand-offs above: bin centres around the group and
+    /// anywhere (also outside `[0, 1]`, as a walk's last lanes can be), and
+    /// levels near the weight and at the tests' edges (0.02, 0.05, 0.9).
+    #[test]
+    fn at_least_lanes_is_at_least_in_every_lane() {
+        let mut rng = Rng(0x3c6e_f372_fe94_f82b);
+        let (mut trues, mut falses) = (0u32, 0u32);
+        for case in 0..100_000 {
+            let (so, k) = random_standoff(&mut rng, case);
+            let mid = if case.is_multiple_of(3) {
+                1.2 * rng.f() - 0.1
+            } else {
+                so.lin.f + 20.0 * k * (rng.f() - 0.5) / so.lin.len
+            };
+            let step = if rng.next().is_multiple_of(2) {
+                1.0
+            } else {
+                -1.0
+            } / 128.0;
+            let us: [f32; LANES] = core::array::from_fn(|j| mid + (j as f32 + 1.0) * step);
+            let level = match rng.next() % 5 {
+                0 => 0.02,
+                1 => 0.05,
+                2 => 0.9,
+                _ => (so.weight(mid) * (0.8 + 0.4 * rng.f())).min(0.95),
+            };
+            let mask = so.at_least_lanes(mid, step, level);
+            for (j, &u) in us.iter().enumerate() {
+                let want = so.at_least(u, level);
+                assert_eq!(
+                    mask >> j & 1 == 1,
+                    want,
+                    "case {case}: lane {j}, u {u}, level {level} ({so:?})"
+                );
+                trues += u32::from(want);
+                falses += u32::from(!want);
+            }
+        }
+        assert!(trues > 100_000 && falses > 100_000, "{trues} {falses}");
     }
 
     #[test]

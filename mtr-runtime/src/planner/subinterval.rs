@@ -11,7 +11,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::BINS;
-use super::standoff::Standoff;
+use super::standoff::{LANES, Standoff};
 
 /// The best sub-interval inside window `win` at one step: the bin centre
 /// with the highest weighted count — targets whose interval holds it, times
@@ -46,18 +46,33 @@ pub(crate) fn best_subinterval(
     // The weight against 0.9× the chosen centre's, computed only where the
     // division-free test cannot tell (`Standoff::at_least`).
     let floor = 0.9 * w;
-    let holds = |u: f32| so.at_least(u, floor) || so.weight(u) >= floor;
     let falls = |u: f32| !so.at_least(u, floor) && so.weight(u) < floor;
     if w < 1.0 || falls(s) || falls(t) {
         // Walk out from the chosen centre, one bin at a time, while the
         // weight stays within 0.9 of it (≤ BINS evaluations per side).
+        // The division-free test runs on `LANES` bins at a time (the
+        // same test per bin, so the same stop).
         let mut lo = c;
-        while lo - 1.0 / b >= s && holds(lo - 1.0 / b) {
-            lo -= 1.0 / b;
+        'down: loop {
+            let (from, sure) = (lo, so.at_least_lanes(lo, -1.0 / b, floor));
+            for k in 0..LANES {
+                let u = from + (k as f32 + 1.0) * (-1.0 / b);
+                if !(u >= s && (sure >> k & 1 == 1 || so.weight(u) >= floor)) {
+                    break 'down;
+                }
+                lo = u;
+            }
         }
         let mut hi = c;
-        while hi + 1.0 / b <= t && holds(hi + 1.0 / b) {
-            hi += 1.0 / b;
+        'up: loop {
+            let (from, sure) = (hi, so.at_least_lanes(hi, 1.0 / b, floor));
+            for k in 0..LANES {
+                let u = from + (k as f32 + 1.0) * (1.0 / b);
+                if !(u <= t && (sure >> k & 1 == 1 || so.weight(u) >= floor)) {
+                    break 'up;
+                }
+                hi = u;
+            }
         }
         s = if lo - 1.0 / b < s { s } else { lo };
         t = if hi + 1.0 / b > t { t } else { hi };
@@ -180,7 +195,9 @@ pub(crate) fn best_bin(
 #[cfg(test)]
 mod tests {
     //! The outward scan against scoring every bin (the rule, without any
-    //! pruning): the same bin, score and weight, bit for bit, on random
+    //! pruning), and the whole step against cutting one bin at a time with
+    //! the computed weight alone: the same bin, score and weight, and the
+    //! same sub-interval, bit for bit, on random
     //! intervals, windows, `prev` and groups built to tie often (endpoints
     //! and `prev` on bin centres and bin edges; half the cases without a
     //! stand-off, where every weight is 1).
@@ -235,6 +252,58 @@ mod tests {
         Some(best.map(|(j, score, _, w)| (j, score, w)))
     }
 
+    /// What [`best_subinterval`] returns.
+    type Step = (f32, f32, u32, (f32, f32));
+
+    /// [`best_subinterval`] with the cut walked one bin at a time on the
+    /// computed weight alone (the rule, without the division-free tests or
+    /// the lanes), and whether the cut moved an end.
+    fn one_bin_at_a_time(
+        iv: &[[f32; 2]],
+        win: (f32, f32),
+        prev: f32,
+        so: Standoff,
+        bins: &mut [i32; BINS + 1],
+    ) -> (Option<Step>, bool) {
+        let (wlo, whi) = win;
+        let b = BINS as f32;
+        let Some(found) = best_bin(iv, win, prev, so, bins) else {
+            return (None, false);
+        };
+        let Some((j, score, w)) = found else {
+            let first = iv.iter().find(|[s, t]| s.max(wlo) <= t.min(whi));
+            return (
+                first.map(|&[s, t]| (s.max(wlo), t.min(whi), 1, (s, t))),
+                false,
+            );
+        };
+        let c = (j as f32 + 0.5) / b;
+        let (mut s, mut t) = (0.0f32, 1.0f32);
+        for &[a, z] in iv {
+            if a <= c && c <= z {
+                s = s.max(a);
+                t = t.min(z);
+            }
+        }
+        let floor = 0.9 * w;
+        let holds = |u: f32| so.weight(u) >= floor;
+        let whole = (s, t);
+        if w < 1.0 || !holds(s) || !holds(t) {
+            let mut lo = c;
+            while lo - 1.0 / b >= s && holds(lo - 1.0 / b) {
+                lo -= 1.0 / b;
+            }
+            let mut hi = c;
+            while hi + 1.0 / b <= t && holds(hi + 1.0 / b) {
+                hi += 1.0 / b;
+            }
+            s = if lo - 1.0 / b < s { s } else { lo };
+            t = if hi + 1.0 / b > t { t } else { hi };
+        }
+        let cnt = round_count(score).max(1);
+        (Some((s.max(wlo), t.min(whi), cnt, (s, t))), (s, t) != whole)
+    }
+
     #[test]
     fn round_count_is_roundf() {
         let mut rng = Rng(0x1234_5678_9abc_def0);
@@ -279,7 +348,7 @@ mod tests {
     fn outward_scan_picks_what_scoring_every_bin_picks() {
         let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
         let mut bins = [0i32; BINS + 1];
-        let (mut winners, mut standoff_winners) = (0, 0);
+        let (mut winners, mut standoff_winners, mut cuts) = (0, 0, 0u32);
         for case in 0..40_000 {
             let n = (rng.next() % 40) as usize;
             let iv: Vec<[f32; 2]> = (0..n)
@@ -326,11 +395,15 @@ mod tests {
                 winners += 1;
                 standoff_winners += usize::from(w < 1.0);
             }
+            let step = best_subinterval(&iv, win, prev, so, &mut bins);
+            let (rule, cut) = one_bin_at_a_time(&iv, win, prev, so, &mut bins);
+            assert_eq!(step, rule, "case {case}: {iv:?} window {win:?} prev {prev}");
+            cuts += u32::from(cut);
         }
-        // The cases exercise both regimes.
+        // The cases exercise both regimes, and the cut.
         assert!(
-            winners > 25_000 && standoff_winners > 2_000,
-            "{winners} {standoff_winners}"
+            winners > 25_000 && standoff_winners > 2_000 && cuts > 500,
+            "{winners} {standoff_winners} {cuts}"
         );
     }
 }
