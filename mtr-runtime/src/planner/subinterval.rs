@@ -255,36 +255,35 @@ mod tests {
     /// What [`best_subinterval`] returns.
     type Step = (f32, f32, u32, (f32, f32));
 
-    /// [`best_subinterval`] with the cut walked one bin at a time on the
-    /// computed weight alone (the rule, without the division-free tests or
-    /// the lanes), and whether the cut moved an end.
+    /// [`best_subinterval`] as the rule states it: the bin from scoring
+    /// every bin, the cut walked one bin at a time on the computed weight
+    /// alone (without the division-free tests or the lanes); and whether
+    /// the cut moved an end.
     fn one_bin_at_a_time(
         iv: &[[f32; 2]],
         win: (f32, f32),
         prev: f32,
         so: Standoff,
-        bins: &mut [i32; BINS + 1],
     ) -> (Option<Step>, bool) {
         let (wlo, whi) = win;
         let b = BINS as f32;
-        let Some(found) = best_bin(iv, win, prev, so, bins) else {
-            return (None, false);
-        };
-        let Some((j, score, w)) = found else {
-            let first = iv.iter().find(|[s, t]| s.max(wlo) <= t.min(whi));
-            return (
-                first.map(|&[s, t]| (s.max(wlo), t.min(whi), 1, (s, t))),
-                false,
-            );
+        // The bin from the unpruned scan, the intersection by a filter.
+        let (j, score, w) = match every_bin(iv, win, prev, so) {
+            None => return (None, false),
+            Some(None) => {
+                let first = iv.iter().find_map(|&[s, t]| {
+                    let (lo, hi) = (s.max(wlo), t.min(whi));
+                    (lo <= hi).then_some((lo, hi, 1, (s, t)))
+                });
+                return (first, false);
+            }
+            Some(Some(found)) => found,
         };
         let c = (j as f32 + 0.5) / b;
-        let (mut s, mut t) = (0.0f32, 1.0f32);
-        for &[a, z] in iv {
-            if a <= c && c <= z {
-                s = s.max(a);
-                t = t.min(z);
-            }
-        }
+        let (mut s, mut t) = iv
+            .iter()
+            .filter(|&&[a, z]| a <= c && c <= z)
+            .fold((0.0f32, 1.0f32), |(s, t), &[a, z]| (s.max(a), t.min(z)));
         let floor = 0.9 * w;
         let holds = |u: f32| so.weight(u) >= floor;
         let whole = (s, t);
@@ -396,7 +395,7 @@ mod tests {
                 standoff_winners += usize::from(w < 1.0);
             }
             let step = best_subinterval(&iv, win, prev, so, &mut bins);
-            let (rule, cut) = one_bin_at_a_time(&iv, win, prev, so, &mut bins);
+            let (rule, cut) = one_bin_at_a_time(&iv, win, prev, so);
             assert_eq!(step, rule, "case {case}: {iv:?} window {win:?} prev {prev}");
             cuts += u32::from(cut);
         }
