@@ -220,29 +220,37 @@ impl Standoff {
         if !(level <= 0.9) {
             return false;
         }
-        let Some(t) = self.safe_terms(u) else {
-            return false;
-        };
-        let (d2, q_perp, q_along) = (t.d2, t.q_perp, t.q_along);
+        self.fast && Self::reaches(self.terms(u), level * MARGIN, self.tan_half * self.tan_half)
+    }
+
+    /// The test of [`Self::at_least`] once its level-only cases are out:
+    /// `v` the level with the margin, `t2 = tan²(α/2)`. The terms must lie
+    /// where the division-free tests decide (see [`Self::safe_terms`]);
+    /// then the floor alone (at least 0.02, and `0.02 + 0.03·min(1, out)`)
+    /// or the cone term reaches `v`. Without branches, so
+    /// [`Self::at_least_lanes`] can run it on vector lanes.
+    #[inline]
+    fn reaches(t: Terms, v: f32, t2: f32) -> bool {
+        let Terms {
+            d2,
+            q_perp,
+            q_along,
+        } = t;
+        let safe = (1e-15..=1e15).contains(&d2) & (q_perp >= 1e-30);
         let d4 = d2 * d2;
-        let v = level * MARGIN;
-        // The floor alone: at least 0.02, and 0.02 + 0.03·min(1, out).
         let rest = v - 0.02;
-        if rest <= 0.0
-            || (q_along > 0.0 && rest <= 0.03 && d4 * 0.03 * 0.03 >= 4.0 * q_along * rest * rest)
-        {
-            return true;
-        }
+        let floor = (rest <= 0.0)
+            | ((q_along > 0.0)
+                & (rest <= 0.03)
+                & (d4 * 0.03 * 0.03 >= 4.0 * q_along * rest * rest));
         let depth = d4 - 4.0 * q_along - 1e-5 * d4;
-        let t2 = self.tan_half * self.tan_half;
-        depth > 0.0 && depth * t2 >= v * v * 5.76 * q_perp
+        let cone = (depth > 0.0) & (depth * t2 >= v * v * 5.76 * q_perp);
+        safe & (floor | cone)
     }
 
     /// [`Self::at_least`] at the [`LANES`] parameters `from + (k + 1)·step`
-    /// at once, as a bit mask (bit `k` for the `k`-th): the same terms and comparisons in the same
-    /// order, with the branches folded into the mask, so each bit is
-    /// `at_least(us[k], level)` exactly and the loop can run on vector
-    /// lanes.
+    /// at once, as a bit mask (bit `k` for the `k`-th): the same test, so
+    /// each bit is `at_least` there exactly.
     #[inline]
     pub(crate) fn at_least_lanes(&self, from: f32, step: f32, level: f32) -> u32 {
         const MARGIN: f32 = 1.0 + 1e-3;
@@ -252,29 +260,11 @@ impl Standoff {
         if !(level <= 0.9) || !self.fast {
             return 0;
         }
-        let v = level * MARGIN;
-        let rest = v - 0.02;
-        let t2 = self.tan_half * self.tan_half;
-        let l = self.lin;
-        let [sxx, sxy, syy] = self.grp.cov;
+        let (v, t2) = (level * MARGIN, self.tan_half * self.tan_half);
         let mut mask = 0u32;
         for k in 0..LANES {
-            // `terms`, spelled out so the lanes stay in vector registers.
             let u = from + (k as f32 + 1.0) * step;
-            let gx = self.grp.c[0] - (l.p[0] + (u - l.f) * l.len * l.tau[0]);
-            let gy = self.grp.c[1] - (l.p[1] + (u - l.f) * l.len * l.tau[1]);
-            let d2 = gx * gx + gy * gy;
-            let q_perp = sxx * gy * gy - 2.0 * sxy * gx * gy + syy * gx * gx;
-            let q_along = sxx * gx * gx + 2.0 * sxy * gx * gy + syy * gy * gy;
-            let safe = (1e-15..=1e15).contains(&d2) & (q_perp >= 1e-30);
-            let d4 = d2 * d2;
-            let floor = (rest <= 0.0)
-                | ((q_along > 0.0)
-                    & (rest <= 0.03)
-                    & (d4 * 0.03 * 0.03 >= 4.0 * q_along * rest * rest));
-            let depth = d4 - 4.0 * q_along - 1e-5 * d4;
-            let cone = (depth > 0.0) & (depth * t2 >= v * v * 5.76 * q_perp);
-            mask |= u32::from(safe & (floor | cone)) << k;
+            mask |= u32::from(Self::reaches(self.terms(u), v, t2)) << k;
         }
         mask
     }
@@ -401,7 +391,13 @@ impl Standoff {
         };
         let m_abs = sxx.abs() + 2.0 * sxy.abs() + syy.abs();
         let quad = |q: &dyn Fn([f32; 2], [f32; 2]) -> f32, m: f32| {
-            Quad::new(q(g0, g0), -2.0 * q(g0, lv), q(lv, lv), err(m)).bounds(span)
+            Quad {
+                a: q(g0, g0),
+                b: -2.0 * q(g0, lv),
+                c: q(lv, lv),
+                err: err(m),
+            }
+            .bounds(span)
         };
         let d2 = quad(&dot, 2.0);
         let qp = quad(&perp, m_abs);
@@ -448,10 +444,6 @@ struct Quad {
 }
 
 impl Quad {
-    fn new(a: f32, b: f32, c: f32, err: f32) -> Quad {
-        Quad { a, b, c, err }
-    }
-
     fn at(&self, v: f32) -> f32 {
         self.a + v * (self.b + v * self.c)
     }

@@ -50,35 +50,32 @@ pub(crate) fn best_subinterval(
     if w < 1.0 || falls(s) || falls(t) {
         // Walk out from the chosen centre, one bin at a time, while the
         // weight stays within 0.9 of it (≤ BINS evaluations per side).
-        // The division-free test runs on `LANES` bins at a time (the
-        // same test per bin, so the same stop).
-        let mut lo = c;
-        'down: loop {
-            let (from, sure) = (lo, so.at_least_lanes(lo, -1.0 / b, floor));
-            for k in 0..LANES {
-                let u = from + (k as f32 + 1.0) * (-1.0 / b);
-                if !(u >= s && (sure >> k & 1 == 1 || so.weight(u) >= floor)) {
-                    break 'down;
-                }
-                lo = u;
-            }
-        }
-        let mut hi = c;
-        'up: loop {
-            let (from, sure) = (hi, so.at_least_lanes(hi, 1.0 / b, floor));
-            for k in 0..LANES {
-                let u = from + (k as f32 + 1.0) * (1.0 / b);
-                if !(u <= t && (sure >> k & 1 == 1 || so.weight(u) >= floor)) {
-                    break 'up;
-                }
-                hi = u;
-            }
-        }
+        let lo = walk(so, c, -1.0 / b, floor, |u| u >= s);
+        let hi = walk(so, c, 1.0 / b, floor, |u| u <= t);
         s = if lo - 1.0 / b < s { s } else { lo };
         t = if hi + 1.0 / b > t { t } else { hi };
     }
     let cnt = round_count(score).max(1);
     Some((s.max(wlo), t.min(whi), cnt, (s, t)))
+}
+
+/// From the bin centre `c`, one bin (`step`) at a time while `inside` holds
+/// and the weight stays at least `floor`: the last centre reached. The
+/// division-free test runs on [`LANES`] bins at a time (the same test per
+/// bin, so the same stop); the weight is computed where it cannot tell.
+#[inline]
+fn walk(so: Standoff, c: f32, step: f32, floor: f32, inside: impl Fn(f32) -> bool) -> f32 {
+    let mut at = c;
+    loop {
+        let (from, sure) = (at, so.at_least_lanes(at, step, floor));
+        for k in 0..LANES {
+            let u = from + (k as f32 + 1.0) * step;
+            if !(inside(u) && (sure >> k & 1 == 1 || so.weight(u) >= floor)) {
+                return at;
+            }
+            at = u;
+        }
+    }
 }
 
 /// `roundf(x) as u32` (half away from zero; NaN and negatives 0,
