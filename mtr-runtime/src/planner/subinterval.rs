@@ -93,6 +93,26 @@ pub(crate) fn round_count(x: f32) -> u32 {
     }
 }
 
+/// `⌊x⌋` for `x` clamped to `[−1, last + 1]` (NaN: −1), without the
+/// library call (the core has no rounding instruction on the baseline
+/// x86-64 or on the Cortex-M4F): truncation is exact there, and one
+/// comparison turns it into the floor. Clamped first, so the floor
+/// clamped to `0..=last` is `⌊x⌋` clamped the same way.
+#[inline]
+fn floor_in(x: f32, last: i32) -> i32 {
+    let y = x.max(-1.0).min(last as f32 + 1.0);
+    let t = y as i32;
+    t - i32::from(t as f32 > y)
+}
+
+/// `⌈x⌉` for `x` clamped to `[−1, last + 1]` (NaN: −1); see [`floor_in`].
+#[inline]
+fn ceil_in(x: f32, last: i32) -> i32 {
+    let y = x.max(-1.0).min(last as f32 + 1.0);
+    let t = y as i32;
+    t + i32::from((t as f32) < y)
+}
+
 /// The winning bin of [`best_subinterval`] inside window `win`: `(index,
 /// weighted score, weight)`; `Some(None)` when intervals meet the window but
 /// cover no bin centre in it, `None` when none meets it. The winner is the
@@ -112,8 +132,9 @@ pub(crate) fn best_bin(
     let b = BINS as f32;
     // Only the bins whose centres lie in the window can be chosen: clear
     // and scan just those (the window is a few cells wide at camera speed).
-    let jlo = libm::floorf(wlo * b - 0.5).max(0.0).min(b - 1.0) as usize;
-    let jhi = libm::ceilf(whi * b - 0.5).max(0.0).min(b - 1.0) as usize;
+    let last = BINS as i32 - 1;
+    let jlo = floor_in(wlo * b - 0.5, last).clamp(0, last) as usize;
+    let jhi = ceil_in(whi * b - 0.5, last).clamp(0, last) as usize;
     bins[jlo..=jhi + 1].fill(0);
     let mut any = false;
     for &[s, t] in iv {
@@ -123,8 +144,10 @@ pub(crate) fn best_bin(
             continue;
         }
         any = true;
-        let blo = libm::ceilf(lo * b - 0.5).max(0.0);
-        let bhi = libm::floorf(hi * b - 0.5).min(b - 1.0);
+        // Bins `blo..=bhi` have their centres in `[lo, hi]`; both lie in
+        // `0..BINS` when `blo ≤ bhi`.
+        let blo = ceil_in(lo * b - 0.5, last).max(0);
+        let bhi = floor_in(hi * b - 0.5, last).min(last);
         if blo <= bhi {
             bins[blo as usize] += 1;
             bins[bhi as usize + 1] -= 1;
@@ -298,6 +321,55 @@ mod tests {
         }
         let cnt = round_count(score).max(1);
         (Some((s.max(wlo), t.min(whi), cnt, (s, t))), (s, t) != whole)
+    }
+
+    /// The library's floor and ceiling, clamped as the scan clamps.
+    fn clamped(x: f32, last: i32) -> (i32, i32) {
+        let lo = libm::floorf(x).max(-1.0).min(last as f32 + 1.0) as i32;
+        let hi = libm::ceilf(x).max(-1.0).min(last as f32 + 1.0) as i32;
+        (lo, hi)
+    }
+
+    #[test]
+    fn floor_in_and_ceil_in_are_the_library_s_clamped() {
+        let last = BINS as i32 - 1;
+        let mut rng = Rng(0x5eed_f100);
+        let mut xs: Vec<f32> = std::vec![
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::MAX,
+            f32::MIN,
+            0.0,
+            -0.0,
+            f32::MIN_POSITIVE,
+            -f32::MIN_POSITIVE,
+            1e-30,
+            -1e-30,
+        ];
+        // Every integer and half-integer near the range, and the floats
+        // just either side of each (where truncation and floor part).
+        for k in -4..=(2 * BINS as i32 + 8) {
+            let x = k as f32 * 0.5 - 1.0;
+            xs.extend([
+                x,
+                f32::from_bits(x.to_bits() + 1),
+                f32::from_bits(x.to_bits().wrapping_sub(1)),
+            ]);
+        }
+        // What the scan computes: parameters in and around [0, 1], times
+        // the bins, less a half.
+        for _ in 0..200_000 {
+            xs.push(rng.param() * BINS as f32 - 0.5);
+            xs.push((rng.param() * 1.2 - 0.1) * BINS as f32 - 0.5);
+            xs.push(rng.f() * 400.0 - 200.0);
+        }
+        for x in xs {
+            let (lo, hi) = clamped(x, last);
+            // NaN: the library gives NaN, which `max` turns into −1.
+            assert_eq!(floor_in(x, last), lo, "floor of {x:e}");
+            assert_eq!(ceil_in(x, last), hi, "ceil of {x:e}");
+        }
     }
 
     #[test]
