@@ -196,6 +196,14 @@ impl<'a> MtrMap<'a> {
         }
     }
 
+    /// The entries of a cell as the file stores them (quantized ends,
+    /// [`mtr_format::dequantize`] turns them into [`Entry`]'s): for a
+    /// pass that needs the ends of only some entries.
+    #[inline]
+    pub(crate) fn raw_entries(&self, cell: u32) -> CellEntries<'a> {
+        self.file.cell_entries(cell)
+    }
+
     /// Number of MTRs.
     #[inline]
     pub fn mtr_count(&self) -> u32 {

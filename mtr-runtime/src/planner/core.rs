@@ -6,6 +6,7 @@
 // parallel fixed arrays.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
+use super::cover::{Cover, PARTS, part_range};
 use super::memory::{EMPTY, Work};
 use super::search::{
     Belief, MtrSet, SEARCH_AFTER, SEARCH_MTRS, SEARCH_STALL, SearchInfo, SearchScratch,
@@ -21,6 +22,7 @@ use crate::map::MtrMap;
 use crate::predict::{advance, advance_tracked, clip_speed};
 use crate::route::Router;
 use core::f32::consts::TAU;
+use mtr_format::dequantize;
 
 // The probe steps keep a target's neighbours with an entry in a `u32`.
 const _: () = assert!(MAX_NEIGHBOURS <= 32, "neighbour sets are 32-bit words");
@@ -44,10 +46,12 @@ pub(crate) struct Neighbour {
     gap: f32,
 }
 
-/// Working memory that one stage at a time uses: the LP (on path) or the
-/// route search (off path, [`Router`]). Neither keeps anything from one
-/// call to the next, so they share one place (memory: the larger of the
-/// two, not their sum).
+/// Working memory that one stage at a time uses: the switch slots' cover
+/// (on path, from the lookup pass to the switch slots' scoring), the LP
+/// (on path, where the chain pass falls short), the route search (off
+/// path, [`Router`]) or the searching camera's. None keeps anything from
+/// one call to the next, so they share one place (memory: the largest,
+/// not their sum).
 #[derive(Clone, Debug)]
 // Both variants are ~8 KiB at H = 20 (the point is to hold one of them).
 #[allow(clippy::large_enum_variant)]
@@ -55,6 +59,7 @@ enum Scratch<const H: usize> {
     Lp(Lp<H, H>),
     Route(Router),
     Search(SearchScratch),
+    Cover(Cover<H>),
 }
 
 impl<const H: usize> Scratch<H> {
@@ -73,6 +78,34 @@ impl<const H: usize> Scratch<H> {
         }
         match self {
             Scratch::Lp(lp) => Some(lp),
+            _ => None,
+        }
+    }
+
+    /// The switch slots' cover, all counts 0 (made so in place when it
+    /// had the place already).
+    fn cover_cleared(&mut self) -> Option<&mut Cover<H>> {
+        match self {
+            Scratch::Cover(c) => c.clear(),
+            _ => *self = Scratch::Cover(Cover::ZERO),
+        }
+        self.cover_mut()
+    }
+
+    /// The switch slots' cover, where it has the place.
+    #[inline]
+    fn cover_mut(&mut self) -> Option<&mut Cover<H>> {
+        match self {
+            Scratch::Cover(c) => Some(c),
+            _ => None,
+        }
+    }
+
+    /// The switch slots' cover, where it has the place.
+    #[inline]
+    fn cover(&self) -> Option<&Cover<H>> {
+        match self {
+            Scratch::Cover(c) => Some(c),
             _ => None,
         }
     }
@@ -652,15 +685,27 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
 
     /// Slot 0's interval of target `k` at step `i` from entry `(s, t)` of
     /// `cell`, range-clipped; counts the target once per step. `q` caches
-    /// the cell's centre.
-    fn put_slot0(&mut self, k: usize, i: usize, cell: u32, q: &mut [f32; 2], s: f32, t: f32) {
+    /// the cell's centre. (On the pass's split borrows: `lin0` is slot 0's
+    /// linearisation, `cnt0` its count at step `i`.)
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn put_slot0(
+        map: &MtrMap,
+        lin0: &Lin,
+        r_far: f32,
+        w: &mut Work,
+        cnt0: &mut u16,
+        (k, i, cell): (usize, usize, u32),
+        q: &mut [f32; 2],
+        (s, t): (f32, f32),
+    ) {
         if q[0].is_nan() {
-            *q = self.map.cell_center(cell);
+            *q = map.cell_center(cell);
         }
-        let v = self.st.lin[0].clip(*q, s, t, self.st.cfg.view.r_far);
-        let slot = &mut self.w.iv0[i * self.w.cap + k];
+        let v = lin0.clip(*q, s, t, r_far);
+        let slot = &mut w.iv0[i * w.cap + k];
         if slot[0] > slot[1] {
-            self.st.cnt[0][i] += 1;
+            *cnt0 += 1;
         }
         *slot = v;
     }
@@ -715,6 +760,10 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             .fold(mtr, u32::max);
         let mut score = [0u32; MAX_NEIGHBOURS];
         let mut targets = [[0u16; MAX_NEIGHBOURS]; 2];
+        // Split borrows: the cover and the counts are disjoint fields.
+        let (map, st, w) = (self.map, &mut *self.st, &mut self.w);
+        let r_far = st.cfg.view.r_far;
+        let mut cover = st.scratch.cover_cleared();
         for k in 0..n {
             // Until the slots are chosen, each probe's word holds the
             // neighbours this target's cell has an entry for.
@@ -723,27 +772,41 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 // h ≤ 2: both probes are one step, looked up once and
                 // scored twice (as two probes).
                 let again = p == 1 && probe[0] == i;
-                let cell = self.w.cell(k, i);
+                let cell = w.cell(k, i);
                 let mut q = [f32::NAN; 2];
                 let mut seen = 0u32;
-                for e in self.map.entries(cell) {
+                for e in map.raw_entries(cell) {
                     if e.mtr > last {
                         break;
                     }
                     if e.mtr == mtr && !again {
-                        self.put_slot0(k, i, cell, &mut q, e.s, e.t);
+                        let cnt0 = &mut st.cnt[0][i];
+                        let ends = (dequantize(e.s), dequantize(e.t));
+                        Self::put_slot0(
+                            &map,
+                            &st.lin[0],
+                            r_far,
+                            w,
+                            cnt0,
+                            (k, i, cell),
+                            &mut q,
+                            ends,
+                        );
                     }
-                    if let Some(j) = self.st.neigh[..nn].iter().position(|nb| nb.mtr == e.mtr) {
+                    if let Some(j) = st.neigh[..nn].iter().position(|nb| nb.mtr == e.mtr) {
                         score[j] += 1;
                         if seen & (1 << j) == 0 {
                             seen |= 1 << j;
                             targets[p][j] += 1;
+                            if let Some(cv) = cover.as_deref_mut() {
+                                cv.add_probe(p, j, e.s, e.t);
+                            }
                         }
                     }
                 }
                 nbs[p] = seen;
             }
-            if let Some(m) = self.w.sw.get_mut(k) {
+            if let Some(m) = w.sw.get_mut(k) {
                 *m = nbs;
             }
         }
@@ -753,6 +816,9 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             self.linearise(c, c0);
             for (p, &i) in probe.iter().enumerate() {
                 self.st.cnt[c][i] = targets[p][of[c]];
+                if let Some(cv) = self.st.scratch.cover_mut() {
+                    cv.take_probe(p, of[c], c, i);
+                }
             }
         }
         // The probes' neighbour words become the switch-slot mask.
@@ -770,27 +836,43 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             }
         }
         let last = self.st.slot_mtr[..ns].iter().copied().max().unwrap_or(0);
+        let (map, st, w) = (self.map, &mut *self.st, &mut self.w);
+        let mut cover = st.scratch.cover_mut();
         for k in 0..n {
             for i in 0..h {
                 if i == probe[0] || i == probe[1] {
                     continue;
                 }
-                let cell = self.w.cell(k, i);
+                let cell = w.cell(k, i);
                 let mut q = [f32::NAN; 2];
                 let mut seen = [false; SLOTS];
-                for e in self.map.entries(cell) {
+                for e in map.raw_entries(cell) {
                     if e.mtr > last {
                         break;
                     }
                     for c in 0..ns {
-                        if self.st.slot_mtr[c] == e.mtr {
+                        if st.slot_mtr[c] == e.mtr {
                             if c == 0 {
-                                self.put_slot0(k, i, cell, &mut q, e.s, e.t);
+                                let cnt0 = &mut st.cnt[0][i];
+                                let ends = (dequantize(e.s), dequantize(e.t));
+                                Self::put_slot0(
+                                    &map,
+                                    &st.lin[0],
+                                    r_far,
+                                    w,
+                                    cnt0,
+                                    (k, i, cell),
+                                    &mut q,
+                                    ends,
+                                );
                             } else if !seen[c] {
                                 // One count per target, as for slot 0.
-                                self.st.cnt[c][i] += 1;
+                                st.cnt[c][i] += 1;
                                 seen[c] = true;
-                                self.w.set_has(k, c, i);
+                                w.set_has(k, c, i);
+                                if let Some(cv) = cover.as_deref_mut() {
+                                    cv.add(c, i, e.s, e.t);
+                                }
                             }
                         }
                     }
@@ -885,6 +967,10 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             }
         }
         let mut rest: u32 = most.iter().map(|&v| u32::from(v)).sum();
+        #[cfg(test)]
+        if need.is_some() {
+            self.audit_step_most(c, from, r0, d, &most);
+        }
         // Only slot 0's sub-intervals are kept (the plan); a switch slot's
         // greedy is only scored.
         for i in from..h {
@@ -916,14 +1002,24 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     }
 
     /// The most step `i` of slot `c`'s greedy can add, `k` steps after it
-    /// starts from `r0` with reach `d`: every target with an interval there
-    /// (`cnt[c][i]`) times the most the stand-off weight can be anywhere
-    /// the camera may be by then, rounded as the scan rounds a step's
-    /// score and at least 1 (a step that meets any interval counts once).
-    /// Each step's window is the last sub-interval widened by `d`, so the
-    /// camera is within `k·d` of `r0` (widened by far more than the
-    /// windows' rounding); [`Standoff::weight_max`] bounds the weight
-    /// there. Without a stand-off, the count.
+    /// starts from `r0` with reach `d`. Each step's window is the last
+    /// sub-interval widened by `d`, so the camera is within `k·d` of `r0`
+    /// (widened here by far more than the windows' rounding): the chosen
+    /// bin lies in that stretch, and the step scores the targets whose
+    /// interval holds it times the stand-off weight there, rounded as the
+    /// scan rounds a step's score, and at least 1 (a step that meets any
+    /// interval counts once). Two bounds on that, the smaller taken:
+    ///
+    /// * every target with an interval there (`cnt[c][i]`) times the most
+    ///   the weight can be on the whole stretch ([`Standoff::weight_max_in`]);
+    /// * for a switch slot, per part of the path the stretch meets
+    ///   ([`super::cover`]), the targets whose entry touches the part times
+    ///   the most the weight can be where the part and the stretch meet;
+    ///   the largest of these (a bin lies in one part, and an interval
+    ///   holding it touches that part). No part met, no interval meets the
+    ///   stretch: 0, and the greedy stops there anyway.
+    ///
+    /// Without a stand-off the weight is 1 and the bounds are the counts.
     fn step_most(&self, c: usize, i: usize, r0: (f32, f32), d: f32, k: usize) -> u16 {
         let cnt = self
             .st
@@ -935,13 +1031,54 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         if cnt == 0 {
             return 0;
         }
-        let k = k as f32;
-        let r = k * d * (1.0 + 1e-5) + 1e-6 * k;
-        let w = self
-            .standoff(c, i)
-            .weight_max((r0.0 - r).max(0.0), (r0.1 + r).min(1.0));
+        let (ua, ub) = reach(r0, d, k);
+        let so = self.standoff(c, i);
+        let stretch = so.stretch(ua, ub);
+        let w = stretch
+            .as_ref()
+            .map_or(1.0, |st| so.weight_max_in(st, ua, ub));
         // The weight is at most 1, so this is at most the count.
-        round_count(f32::from(cnt) * w).clamp(1, u32::from(cnt)) as u16
+        let most = |m: u16, w: f32| round_count(f32::from(m) * w).clamp(1, u32::from(m)) as u16;
+        let whole = most(cnt, w);
+        let Some(row) = self.st.scratch.cover().and_then(|cv| cv.row(c, i)) else {
+            return whole;
+        };
+        let mut best = 0u16;
+        for (q, &m) in row.iter().enumerate().take(PARTS) {
+            let m = m.min(cnt);
+            let (lo, hi) = part_range(q);
+            let (a, z) = (ua.max(lo), ub.min(hi));
+            // A part's bound is at most its count: only a larger count can
+            // raise the best.
+            if m <= best || !(a <= z) {
+                continue;
+            }
+            let wq = stretch
+                .as_ref()
+                .map_or(1.0, |st| so.weight_max_in(st, a, z));
+            best = best.max(most(m, wq));
+            if best >= whole {
+                return whole;
+            }
+        }
+        best
+    }
+
+    /// Test builds: every step's bound against the best weighted bin
+    /// anywhere the camera can be by then (the sub-interval scan over the
+    /// whole stretch, on the intervals looked up), which is at least what
+    /// the step can score.
+    #[cfg(test)]
+    fn audit_step_most(&mut self, c: usize, from: usize, r0: (f32, f32), d: f32, most: &[u16; H]) {
+        for i in from..self.st.h {
+            self.fill_slot_step(c, i);
+            let win = reach(r0, d, i + 1 - from);
+            let so = self.standoff(c, i);
+            let iv = self.w.ivs.get(..self.st.n).unwrap_or(&[]);
+            let best = best_subinterval(iv, win, 0.5 * (win.0 + win.1), so, &mut self.st.bins)
+                .map_or(0, |(_, _, cnt, _)| cnt);
+            tests::audit_bound(best, u32::from(most[i]), u32::from(self.st.cnt[c][i]));
+        }
     }
 
     /// Targets at step `i` of slot 0 whose interval contains `x`.
@@ -1613,6 +1750,15 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
 }
 
 /// Mean supporting-path length over the map's MTRs (1 cell when none).
+/// Where the camera can be `k` steps after starting anywhere in `r0` with
+/// reach `d` (a path parameter range, clamped to the path): within `k·d`,
+/// widened by far more than the windows' rounding.
+fn reach(r0: (f32, f32), d: f32, k: usize) -> (f32, f32) {
+    let k = k as f32;
+    let r = k * d * (1.0 + 1e-5) + 1e-6 * k;
+    ((r0.0 - r).max(0.0), (r0.1 + r).min(1.0))
+}
+
 fn mean_path_length(map: &MtrMap) -> f32 {
     let n = map.mtr_count();
     let mut sum = 0.0f32;
@@ -1689,6 +1835,25 @@ mod tests {
 
     fn take() -> [u64; 4] {
         AUDIT.with(|a| a.replace([0; 4]))
+    }
+
+    std::thread_local! {
+        /// Switch-slot steps checked, bounds below what the step can
+        /// score, bounds met exactly, bounds below the step's count.
+        static BOUNDS: Cell<[u64; 4]> = const { Cell::new([0; 4]) };
+    }
+
+    /// One step's bound `most` against `best`, the most the step can score
+    /// (`cnt`: its targets with an interval).
+    pub(super) fn audit_bound(best: u32, most: u32, cnt: u32) {
+        BOUNDS.with(|a| {
+            let mut v = a.get();
+            v[0] += 1;
+            v[1] += u64::from(best > most);
+            v[2] += u64::from(best == most && best > 0);
+            v[3] += u64::from(most < cnt);
+            a.set(v);
+        });
     }
 
     /// `frames` frames of `camera` (made with `cfg`) watching a spread
@@ -1798,5 +1963,83 @@ mod tests {
             let skipped: u64 = rows.iter().filter(|r| r.0 == h).map(|r| r.3[0]).sum();
             assert!(skipped > 0, "horizon {h}: no target was skipped ({rows:?})");
         }
+    }
+
+    /// The switch slots' bound (`Core::step_most`, with the per-part cover)
+    /// never falls below what a step can score: at every step of every
+    /// scored switch slot, the best weighted bin anywhere the camera can be
+    /// by then — the sub-interval scan over that whole stretch, on the
+    /// intervals looked up — is at most the bound. On the firmware map,
+    /// horizons 2, 7, 20 and 24 (steps past the switch-slot mask), at the scenario's speeds and with unlimited
+    /// speed, with the scenario's group and a spread one, the stand-off on
+    /// and off. The check must bite: the bound met exactly at some steps,
+    /// and below the step's count (the parts' gain) at many.
+    #[test]
+    fn the_switch_slot_bound_holds_against_scanning_the_stretch() {
+        let bytes = include_bytes!("../../../firmware/data/map.mtr");
+        let mut words = std::vec![0u32; bytes.len().div_ceil(4)];
+        let buf: &mut [u8] = zerocopy::IntoBytes::as_mut_bytes(&mut words[..]);
+        buf[..bytes.len()].copy_from_slice(bytes);
+        let map = MtrMap::from_bytes(&buf[..bytes.len()]).expect("the firmware map loads");
+        let mut total = [0u64; 4];
+        for horizon in [2u32, 7, 20, 24] {
+            for unlimited_speed in [false, true] {
+                for standoff in [true, false] {
+                    for spread in [false, true] {
+                        let cfg = PlannerConfig {
+                            horizon,
+                            unlimited_speed,
+                            standoff,
+                            ..config(&map)
+                        };
+                        let start = start_pose(&map);
+                        BOUNDS.with(|a| a.set([0; 4]));
+                        match (horizon <= 20, spread) {
+                            (true, true) => run_spread(
+                                map,
+                                cfg,
+                                &mut Planner::<32, 20>::new(map, cfg, start),
+                                400,
+                            ),
+                            (true, false) => run_with(
+                                map,
+                                &mut Planner::<16, 20>::new(map, cfg, start),
+                                400,
+                                |_, _| {},
+                            ),
+                            (false, true) => run_spread(
+                                map,
+                                cfg,
+                                &mut Planner::<32, 24>::new(map, cfg, start),
+                                400,
+                            ),
+                            (false, false) => run_with(
+                                map,
+                                &mut Planner::<16, 24>::new(map, cfg, start),
+                                400,
+                                |_, _| {},
+                            ),
+                        }
+                        let v = BOUNDS.with(|a| a.get());
+                        assert_eq!(
+                            v[1], 0,
+                            "horizon {horizon} (unlimited {unlimited_speed}, stand-off {standoff}, spread {spread}): \
+                             {} of {} bounds below what the step can score",
+                            v[1], v[0]
+                        );
+                        for (t, x) in total.iter_mut().zip(v) {
+                            *t += x;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            total[0] > 10_000 && total[2] > 100 && total[3] > 1_000,
+            "checked {} steps, {} bounds met exactly, {} below the count",
+            total[0],
+            total[2],
+            total[3]
+        );
     }
 }

@@ -122,6 +122,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 mod core;
+mod cover;
 pub mod memory;
 pub mod search;
 mod standoff;

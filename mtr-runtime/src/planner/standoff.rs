@@ -290,7 +290,7 @@ impl Standoff {
     /// least two). Every step is a correctly rounded operation monotone in
     /// each term, so the result never decreases with `d2` and never
     /// increases with `q_perp` or `q_along` (for `d2 > 0`): the weight
-    /// of bounds on the terms bounds the weight ([`Standoff::weight_max`]).
+    /// of bounds on the terms bounds the weight ([`Standoff::weight_max_in`]).
     #[inline]
     fn weight_of(&self, t: Terms) -> f32 {
         let Terms {
@@ -341,16 +341,17 @@ impl Standoff {
         w.max(floor)
     }
 
-    /// Bounds `(lo, hi)` on the terms as [`Self::terms`] computes them at
-    /// every parameter `u` in `ua..=ub` (`0 ≤ ua ≤ ub ≤ 1`), so one test
-    /// can speak for a whole stretch of the path; `None` without a
+    /// The terms along the stretch `ua..=ub` (`0 ≤ ua ≤ ub ≤ 1`) as
+    /// quadratics with error budgets, so that bounds on the terms as
+    /// [`Self::terms`] computes them, over the whole stretch or any part of
+    /// it ([`Stretch::bounds`]), cost a few evaluations; `None` without a
     /// stand-off, where the division-free tests would not decide either
     /// (see [`Self::safe_terms`]), or where `d2` may reach 0.
     ///
     /// On the exact line, `g(u) = g(ua) − (u − ua)·len·τ`, and each term is
     /// `q = gᵀMg` for a fixed `M` (the identity, Σ, and Σ's adjugate for
     /// `Q⊥`): with `v = u − ua` in `[0, ub − ua]`, `q(v) = a + b·v + c·v²`,
-    /// whose extremes on the stretch are at its ends or its vertex
+    /// whose extremes on a stretch are at its ends or its vertex
     /// ([`Quad`]). The computed terms differ from that by the rounding of
     /// the point, of the offset and of the products, and the coefficients
     /// (taken from the offset at `ua` as computed) by theirs. With `e` =
@@ -359,11 +360,12 @@ impl Standoff {
     /// bound on `|g|∞` over the stretch, the whole difference is at most
     /// `|M|·(3e·(2H + e) + 10⁻⁵·H²)` (`|M|` the sum of the entries'
     /// magnitudes; the 10⁻⁵ is four times what some forty-five roundings of
-    /// `|M|·H²` can make). `H` is the stretch's, not the path's, so the
-    /// bounds stay tight next to the group. `Q⊥` must be at least 10⁻³⁰
-    /// (as in [`Self::safe_terms`]): below it the products' underflow, an
-    /// absolute error, is no longer small against `|M|·H²`.
-    fn term_bounds(&self, ua: f32, ub: f32) -> Option<(Terms, Terms)> {
+    /// `|M|·H²` can make), at every point of the stretch, so also on any
+    /// part of it. `H` is the stretch's, not the path's, so the bounds stay
+    /// tight next to the group. `Q⊥` must be at least 10⁻³⁰ over the whole
+    /// stretch (as in [`Self::safe_terms`]): below it the products'
+    /// underflow, an absolute error, is no longer small against `|M|·H²`.
+    pub(crate) fn stretch(&self, ua: f32, ub: f32) -> Option<Stretch> {
         if !self.fast || self.tan_half <= 0.0 || self.grp.n < 2 {
             return None;
         }
@@ -390,45 +392,104 @@ impl Standoff {
             syy * a[0] * b[0] - sxy * (a[0] * b[1] + a[1] * b[0]) + sxx * a[1] * b[1]
         };
         let m_abs = sxx.abs() + 2.0 * sxy.abs() + syy.abs();
-        let quad = |q: &dyn Fn([f32; 2], [f32; 2]) -> f32, m: f32| {
-            Quad {
-                a: q(g0, g0),
-                b: -2.0 * q(g0, lv),
-                c: q(lv, lv),
-                err: err(m),
-            }
-            .bounds(span)
+        let quad = |q: &dyn Fn([f32; 2], [f32; 2]) -> f32, m: f32| Quad {
+            a: q(g0, g0),
+            b: -2.0 * q(g0, lv),
+            c: q(lv, lv),
+            err: err(m),
         };
-        let d2 = quad(&dot, 2.0);
-        let qp = quad(&perp, m_abs);
-        let qa = quad(&along, m_abs);
-        let lo = Terms {
-            d2: d2.0,
-            q_perp: qp.0,
-            q_along: qa.0,
+        let st = Stretch {
+            ua,
+            span,
+            d2: quad(&dot, 2.0),
+            q_perp: quad(&perp, m_abs),
+            q_along: quad(&along, m_abs),
         };
-        let hi = Terms {
-            d2: d2.1,
-            q_perp: qp.1,
-            q_along: qa.1,
-        };
-        (d2.0 >= 1e-15 && d2.1 <= 1e15 && qp.0 >= 1e-30 && (qp.1 + qa.0 + qa.1).is_finite())
-            .then_some((lo, hi))
+        let (lo, hi) = st.bounds(ua, ub);
+        (lo.d2 >= 1e-15
+            && hi.d2 <= 1e15
+            && lo.q_perp >= 1e-30
+            && (hi.q_perp + lo.q_along + hi.q_along).is_finite())
+        .then_some(st)
+    }
+
+    /// Bounds `(lo, hi)` on the terms as [`Self::terms`] computes them at
+    /// every parameter in `ua..=ub` (see [`Self::stretch`]).
+    #[cfg(test)]
+    fn term_bounds(&self, ua: f32, ub: f32) -> Option<(Terms, Terms)> {
+        self.stretch(ua, ub).map(|st| st.bounds(ua, ub))
     }
 
     /// At least [`Self::weight`]`(u)` at every parameter `u` in `ua..=ub`
-    /// (`0 ≤ ua ≤ ub ≤ 1`): the weight of the terms' bounds taken the way
-    /// that raises it (largest `d2`, smallest `Q`; see [`Self::weight_of`]),
-    /// or 1 where the bounds are not sure.
+    /// (`0 ≤ ua ≤ ub ≤ 1`), or 1 where the bounds are not sure.
+    #[cfg(test)]
     pub(crate) fn weight_max(&self, ua: f32, ub: f32) -> f32 {
-        let Some((lo, hi)) = self.term_bounds(ua, ub) else {
-            return 1.0;
-        };
+        match self.stretch(ua, ub) {
+            Some(st) => self.weight_max_in(&st, ua, ub),
+            None => 1.0,
+        }
+    }
+
+    /// At least [`Self::weight`]`(u)` at every parameter `u` in `a..=z`
+    /// within the stretch `st` (made by [`Self::stretch`] for this
+    /// stand-off): the weight of the terms' bounds there taken the way that
+    /// raises it (largest `d2`, smallest `Q`; see [`Self::weight_of`]).
+    pub(crate) fn weight_max_in(&self, st: &Stretch, a: f32, z: f32) -> f32 {
+        let (lo, hi) = st.bounds(a, z);
         self.weight_of(Terms {
             d2: hi.d2,
             q_perp: lo.q_perp,
             q_along: lo.q_along,
         })
+    }
+}
+
+/// The stand-off weight's three terms along one stretch of the path (see
+/// [`Standoff::stretch`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Stretch {
+    /// Where the stretch starts (`v = 0`). [Unit: path parameter]
+    ua: f32,
+    /// Its length. [Unit: path parameter]
+    span: f32,
+    d2: Quad,
+    q_perp: Quad,
+    q_along: Quad,
+}
+
+impl Stretch {
+    /// Bounds `(lo, hi)` on the computed terms at every parameter in
+    /// `a..=z`, the part of `a..=z` inside the stretch (the whole stretch
+    /// for its own ends). The part's ends in `v` are widened by 10⁻⁶, more
+    /// than the rounding of `a − ua` (a bound over a larger part holds on
+    /// the smaller one); the stretch's own ends are not moved.
+    fn bounds(&self, a: f32, z: f32) -> (Terms, Terms) {
+        let v0 = if a <= self.ua {
+            0.0
+        } else {
+            (a - self.ua - 1e-6).max(0.0)
+        };
+        let v1 = if z >= self.ua + self.span {
+            self.span
+        } else {
+            (z - self.ua + 1e-6).min(self.span)
+        };
+        let (v0, v1) = if v0 <= v1 { (v0, v1) } else { (v1, v0) };
+        let d2 = self.d2.bounds(v0, v1);
+        let qp = self.q_perp.bounds(v0, v1);
+        let qa = self.q_along.bounds(v0, v1);
+        (
+            Terms {
+                d2: d2.0,
+                q_perp: qp.0,
+                q_along: qa.0,
+            },
+            Terms {
+                d2: d2.1,
+                q_perp: qp.1,
+                q_along: qa.1,
+            },
+        )
     }
 }
 
@@ -448,18 +509,19 @@ impl Quad {
         self.a + v * (self.b + v * self.c)
     }
 
-    /// `(lo, hi)`: bounds on the computed term at every `v` in `0..=span`.
-    /// The extremes of a quadratic on an interval are at its ends or at
-    /// its vertex `−b / 2c` (a minimum when `c > 0`, a maximum when
-    /// `c < 0`); the computed vertex is within `tol` of the exact one, and
-    /// its value is moved by what that offset can make.
-    fn bounds(&self, span: f32) -> (f32, f32) {
-        let (q0, q1) = (self.at(0.0), self.at(span));
+    /// `(lo, hi)`: bounds on the computed term at every `v` in `v0..=v1`
+    /// (within the stretch the budget `err` was made for). The extremes
+    /// of a quadratic on an interval are at its ends or at its vertex
+    /// `−b / 2c` (a minimum when `c > 0`, a maximum when `c < 0`); the
+    /// computed vertex is within `tol` of the exact one, and its value is
+    /// moved by what that offset can make.
+    fn bounds(&self, v0: f32, v1: f32) -> (f32, f32) {
+        let (q0, q1) = (self.at(v0), self.at(v1));
         let (mut lo, mut hi) = if q0 < q1 { (q0, q1) } else { (q1, q0) };
         if self.c != 0.0 {
             let vx = -self.b / (2.0 * self.c);
             let tol = 1e-6 + 1e-5 * vx.abs();
-            if -tol <= vx && vx <= span + tol {
+            if v0 - tol <= vx && vx <= v1 + tol {
                 let qv = self.at(vx) - self.c * tol * tol;
                 if self.c > 0.0 {
                     lo = qv;
@@ -544,7 +606,8 @@ mod tests {
 
     /// Checks the terms' bounds and `weight_max` over `ua..=uz` against the
     /// weight at every bin centre of the stretch, its ends and random points
-    /// in it; returns `(bounded, weight_max, the largest weight found)`.
+    /// in it, and `weight_max_in` on two parts of it the same way; returns
+    /// `(bounded, weight_max, the largest weight found)`.
     fn check_stretch(
         so: &Standoff,
         ua: f32,
@@ -589,6 +652,33 @@ mod tests {
                 what()
             );
             seen = seen.max(w);
+        }
+        // Parts of the stretch, on the stretch's quadratics: one eighth of
+        // the path (as the switch slots' cover takes them), clipped to the
+        // stretch, and a random part.
+        if let Some(st) = so.stretch(ua, uz) {
+            let q = (rng.next() % 8) as f32;
+            let (x, y) = (ua + (uz - ua) * rng.f(), ua + (uz - ua) * rng.f());
+            for (a, z) in [
+                (ua.max(q / 8.0), uz.min((q + 1.0) / 8.0)),
+                (x.min(y), x.max(y)),
+            ] {
+                if !(a <= z) {
+                    continue;
+                }
+                let wp = so.weight_max_in(&st, a, z);
+                assert!(wp <= wm.max(1.0), "{}: part bound {wp} above 1", what());
+                let mut ps: Vec<f32> = us.iter().copied().filter(|u| (a..=z).contains(u)).collect();
+                ps.extend([a, z, a + (z - a) * rng.f()]);
+                for u in ps {
+                    let w = so.weight(u);
+                    assert!(
+                        w <= wp,
+                        "{}: weight {w} at {u} above the bound {wp} on the part {a}..={z}",
+                        what()
+                    );
+                }
+            }
         }
         (bounds.is_some(), wm, seen)
     }
