@@ -850,31 +850,35 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                     if e.mtr > last {
                         break;
                     }
-                    for c in 0..ns {
-                        if st.slot_mtr[c] == e.mtr {
-                            if c == 0 {
-                                let cnt0 = &mut st.cnt[0][i];
-                                let ends = (dequantize(e.s), dequantize(e.t));
-                                Self::put_slot0(
-                                    &map,
-                                    &st.lin[0],
-                                    r_far,
-                                    w,
-                                    cnt0,
-                                    (k, i, cell),
-                                    &mut q,
-                                    ends,
-                                );
-                            } else if !seen[c] {
-                                // One count per target, as for slot 0.
-                                st.cnt[c][i] += 1;
-                                seen[c] = true;
-                                w.set_has(k, c, i);
-                                if let Some(cv) = cover.as_deref_mut() {
-                                    cv.add(c, i, e.s, e.t);
-                                }
+                    // The slots' MTRs are distinct (the current one and
+                    // neighbours from its overlap list, which the load
+                    // checks is strictly increasing and never names the
+                    // MTR itself): at most one matches.
+                    match st.slot_mtr[..ns].iter().position(|&m| m == e.mtr) {
+                        Some(0) => {
+                            let cnt0 = &mut st.cnt[0][i];
+                            let ends = (dequantize(e.s), dequantize(e.t));
+                            Self::put_slot0(
+                                &map,
+                                &st.lin[0],
+                                r_far,
+                                w,
+                                cnt0,
+                                (k, i, cell),
+                                &mut q,
+                                ends,
+                            );
+                        }
+                        Some(c) if !seen[c] => {
+                            // One count per target, as for slot 0.
+                            st.cnt[c][i] += 1;
+                            seen[c] = true;
+                            w.set_has(k, c, i);
+                            if let Some(cv) = cover.as_deref_mut() {
+                                cv.add(c, i, e.s, e.t);
                             }
                         }
+                        _ => {}
                     }
                 }
             }
