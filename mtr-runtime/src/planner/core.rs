@@ -1038,9 +1038,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         let (ua, ub) = reach(r0, d, k);
         let so = self.standoff(c, i);
         let stretch = so.stretch(ua, ub);
-        let w = stretch
-            .as_ref()
-            .map_or(1.0, |st| so.weight_max_in(st, ua, ub));
+        let w = stretch.as_ref().map_or(1.0, |st| so.weight_max_whole(st));
         // The weight is at most 1, so this is at most the count.
         let most = |m: u16, w: f32| round_count(f32::from(m) * w).clamp(1, u32::from(m)) as u16;
         let whole = most(cnt, w);

@@ -398,14 +398,16 @@ impl Standoff {
             c: q(lv, lv),
             err: err(m),
         };
-        let st = Stretch {
+        let mut st = Stretch {
             ua,
             span,
             d2: quad(&dot, 2.0),
             q_perp: quad(&perp, m_abs),
             q_along: quad(&along, m_abs),
+            whole: (TERMS0, TERMS0),
         };
         let (lo, hi) = st.bounds(ua, ub);
+        st.whole = (lo, hi);
         (lo.d2 >= 1e-15
             && hi.d2 <= 1e15
             && lo.q_perp >= 1e-30
@@ -425,7 +427,7 @@ impl Standoff {
     #[cfg(test)]
     pub(crate) fn weight_max(&self, ua: f32, ub: f32) -> f32 {
         match self.stretch(ua, ub) {
-            Some(st) => self.weight_max_in(&st, ua, ub),
+            Some(st) => self.weight_max_whole(&st),
             None => 1.0,
         }
     }
@@ -436,6 +438,19 @@ impl Standoff {
     /// raises it (largest `d2`, smallest `Q`; see [`Self::weight_of`]).
     pub(crate) fn weight_max_in(&self, st: &Stretch, a: f32, z: f32) -> f32 {
         let (lo, hi) = st.bounds(a, z);
+        self.weight_of_bounds(lo, hi)
+    }
+
+    /// [`Self::weight_max_in`] on the whole stretch `st`, from the bounds
+    /// [`Self::stretch`] computed for it already.
+    pub(crate) fn weight_max_whole(&self, st: &Stretch) -> f32 {
+        self.weight_of_bounds(st.whole.0, st.whole.1)
+    }
+
+    /// The weight of the terms' bounds `lo..hi` taken the way that raises
+    /// it (largest `d2`, smallest `Q`; see [`Self::weight_of`]).
+    #[inline]
+    fn weight_of_bounds(&self, lo: Terms, hi: Terms) -> f32 {
         self.weight_of(Terms {
             d2: hi.d2,
             q_perp: lo.q_perp,
@@ -455,7 +470,17 @@ pub(crate) struct Stretch {
     d2: Quad,
     q_perp: Quad,
     q_along: Quad,
+    /// The bounds on the whole stretch, `(lo, hi)` ([`Stretch::bounds`]
+    /// of its ends).
+    whole: (Terms, Terms),
 }
+
+/// Placeholder terms until a stretch's bounds are computed.
+const TERMS0: Terms = Terms {
+    d2: 0.0,
+    q_perp: 0.0,
+    q_along: 0.0,
+};
 
 impl Stretch {
     /// Bounds `(lo, hi)` on the computed terms at every parameter in
