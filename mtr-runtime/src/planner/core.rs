@@ -1024,6 +1024,11 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     ///   stretch: 0, and the greedy stops there anyway.
     ///
     /// Without a stand-off the weight is 1 and the bounds are the counts.
+    // Not inlined (nor `fill_slot_step`): its locals then stay off the
+    // greedy's frame, which is live under the sub-interval scan, the
+    // deepest point of `step` (Cortex-M4F: 2,040 → 1,888 B together; the
+    // instructions are the same).
+    #[inline(never)]
     fn step_most(&self, c: usize, i: usize, r0: (f32, f32), d: f32, k: usize) -> u16 {
         let cnt = self
             .st
@@ -1099,6 +1104,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// [`Core::lookup_intervals`], redone on demand so only slot 0's table
     /// is kept (a switch slot is looked at only when its bound can beat
     /// staying).
+    // Not inlined: see `step_most`.
+    #[inline(never)]
     fn fill_slot_step(&mut self, c: usize, i: usize) {
         let m = self.st.slot_mtr[c];
         let lin = self.st.lin[c];
