@@ -763,7 +763,14 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         // Split borrows: the cover and the counts are disjoint fields.
         let (map, st, w) = (self.map, &mut *self.st, &mut self.w);
         let r_far = st.cfg.view.r_far;
-        let mut cover = st.scratch.cover_cleared();
+        // Without a stand-off every weight is 1 and the per-part counts
+        // bound no better than the count (measured: they pruned nothing),
+        // so the cover is not kept then.
+        let mut cover = if st.tan_half > 0.0 {
+            st.scratch.cover_cleared()
+        } else {
+            None
+        };
         for k in 0..n {
             // Until the slots are chosen, each probe's word holds the
             // neighbours this target's cell has an entry for.
@@ -850,35 +857,31 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                     if e.mtr > last {
                         break;
                     }
-                    // The slots' MTRs are distinct (the current one and
-                    // neighbours from its overlap list, which the load
-                    // checks is strictly increasing and never names the
-                    // MTR itself): at most one matches.
-                    match st.slot_mtr[..ns].iter().position(|&m| m == e.mtr) {
-                        Some(0) => {
-                            let cnt0 = &mut st.cnt[0][i];
-                            let ends = (dequantize(e.s), dequantize(e.t));
-                            Self::put_slot0(
-                                &map,
-                                &st.lin[0],
-                                r_far,
-                                w,
-                                cnt0,
-                                (k, i, cell),
-                                &mut q,
-                                ends,
-                            );
-                        }
-                        Some(c) if !seen[c] => {
-                            // One count per target, as for slot 0.
-                            st.cnt[c][i] += 1;
-                            seen[c] = true;
-                            w.set_has(k, c, i);
-                            if let Some(cv) = cover.as_deref_mut() {
-                                cv.add(c, i, e.s, e.t);
+                    for c in 0..ns {
+                        if st.slot_mtr[c] == e.mtr {
+                            if c == 0 {
+                                let cnt0 = &mut st.cnt[0][i];
+                                let ends = (dequantize(e.s), dequantize(e.t));
+                                Self::put_slot0(
+                                    &map,
+                                    &st.lin[0],
+                                    r_far,
+                                    w,
+                                    cnt0,
+                                    (k, i, cell),
+                                    &mut q,
+                                    ends,
+                                );
+                            } else if !seen[c] {
+                                // One count per target, as for slot 0.
+                                st.cnt[c][i] += 1;
+                                seen[c] = true;
+                                w.set_has(k, c, i);
+                                if let Some(cv) = cover.as_deref_mut() {
+                                    cv.add(c, i, e.s, e.t);
+                                }
                             }
                         }
-                        _ => {}
                     }
                 }
             }
