@@ -22,7 +22,7 @@ use crate::map::MtrMap;
 use crate::predict::{advance, advance_tracked, clip_speed};
 use crate::route::Router;
 use core::f32::consts::TAU;
-use mtr_format::dequantize;
+use mtr_format::{Entry as RawEntry, dequantize};
 
 // The probe steps keep a target's neighbours with an entry in a `u32`.
 const _: () = assert!(MAX_NEIGHBOURS <= 32, "neighbour sets are 32-bit words");
@@ -683,7 +683,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         self.st.cnt[c][..h].fill(0);
     }
 
-    /// Slot 0's interval of target `k` at step `i` from entry `(s, t)` of
+    /// Slot 0's interval of target `k` at step `i` from entry `e` of
     /// `cell`, range-clipped; counts the target once per step. `q` caches
     /// the cell's centre. (On the pass's split borrows: `lin0` is slot 0's
     /// linearisation, `cnt0` its count at step `i`.)
@@ -697,12 +697,12 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         cnt0: &mut u16,
         (k, i, cell): (usize, usize, u32),
         q: &mut [f32; 2],
-        (s, t): (f32, f32),
+        e: RawEntry,
     ) {
         if q[0].is_nan() {
             *q = map.cell_center(cell);
         }
-        let v = lin0.clip(*q, s, t, r_far);
+        let v = lin0.clip(*q, dequantize(e.s), dequantize(e.t), r_far);
         let slot = &mut w.iv0[i * w.cap + k];
         if slot[0] > slot[1] {
             *cnt0 += 1;
@@ -787,18 +787,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                         break;
                     }
                     if e.mtr == mtr && !again {
-                        let cnt0 = &mut st.cnt[0][i];
-                        let ends = (dequantize(e.s), dequantize(e.t));
-                        Self::put_slot0(
-                            &map,
-                            &st.lin[0],
-                            r_far,
-                            w,
-                            cnt0,
-                            (k, i, cell),
-                            &mut q,
-                            ends,
-                        );
+                        let (l0, c0, at) = (&st.lin[0], &mut st.cnt[0][i], (k, i, cell));
+                        Self::put_slot0(&map, l0, r_far, w, c0, at, &mut q, e);
                     }
                     if let Some(j) = st.neigh[..nn].iter().position(|nb| nb.mtr == e.mtr) {
                         score[j] += 1;
@@ -860,18 +850,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                     for c in 0..ns {
                         if st.slot_mtr[c] == e.mtr {
                             if c == 0 {
-                                let cnt0 = &mut st.cnt[0][i];
-                                let ends = (dequantize(e.s), dequantize(e.t));
-                                Self::put_slot0(
-                                    &map,
-                                    &st.lin[0],
-                                    r_far,
-                                    w,
-                                    cnt0,
-                                    (k, i, cell),
-                                    &mut q,
-                                    ends,
-                                );
+                                let (l0, c0, at) = (&st.lin[0], &mut st.cnt[0][i], (k, i, cell));
+                                Self::put_slot0(&map, l0, r_far, w, c0, at, &mut q, e);
                             } else if !seen[c] {
                                 // One count per target, as for slot 0.
                                 st.cnt[c][i] += 1;
@@ -1907,17 +1887,59 @@ mod tests {
         }
     }
 
+    /// `frames` frames of a planner made with `cfg`, watching the
+    /// scenario's group (`Planner<16, _>`) or a spread one
+    /// (`Planner<32, _>`, [`run_spread`]); room for 20 steps, or 24 for a
+    /// longer horizon.
+    fn run_case(map: MtrMap, cfg: PlannerConfig, spread: bool, frames: u32) {
+        let start = start_pose(&map);
+        match (cfg.horizon <= 20, spread) {
+            (true, false) => run_with(
+                map,
+                &mut Planner::<16, 20>::new(map, cfg, start),
+                frames,
+                |_, _| {},
+            ),
+            (false, false) => run_with(
+                map,
+                &mut Planner::<16, 24>::new(map, cfg, start),
+                frames,
+                |_, _| {},
+            ),
+            (true, true) => run_spread(
+                map,
+                cfg,
+                &mut Planner::<32, 20>::new(map, cfg, start),
+                frames,
+            ),
+            (false, true) => run_spread(
+                map,
+                cfg,
+                &mut Planner::<32, 24>::new(map, cfg, start),
+                frames,
+            ),
+        }
+    }
+
     /// Targets of [`run_spread`].
     const SPREAD: usize = 24;
 
-    #[test]
-    fn the_mask_skips_only_targets_without_an_entry() {
+    /// `f` on the firmware's map (an aligned copy: the format reads its
+    /// tables in place).
+    fn with_firmware_map(f: impl FnOnce(MtrMap)) {
         let bytes = include_bytes!("../../../firmware/data/map.mtr");
-        // Aligned copy: the format reads its tables in place.
         let mut words = std::vec![0u32; bytes.len().div_ceil(4)];
         let buf: &mut [u8] = zerocopy::IntoBytes::as_mut_bytes(&mut words[..]);
         buf[..bytes.len()].copy_from_slice(bytes);
-        let map = MtrMap::from_bytes(&buf[..bytes.len()]).expect("the firmware map loads");
+        f(MtrMap::from_bytes(&buf[..bytes.len()]).expect("the firmware map loads"));
+    }
+
+    #[test]
+    fn the_mask_skips_only_targets_without_an_entry() {
+        with_firmware_map(mask_skips_only_targets_without_an_entry);
+    }
+
+    fn mask_skips_only_targets_without_an_entry(map: MtrMap) {
         // Each horizon at the scenario's speeds and with unlimited speed
         // (switch plans then start at step 0), with the scenario's compact
         // group and with a spread one.
@@ -1930,28 +1952,8 @@ mod tests {
                         unlimited_speed,
                         ..config(&map)
                     };
-                    let start = start_pose(&map);
                     take();
-                    match (horizon <= 20, spread) {
-                        (true, false) => run_with(
-                            map,
-                            &mut Planner::<16, 20>::new(map, cfg, start),
-                            600,
-                            |_, _| {},
-                        ),
-                        (false, false) => run_with(
-                            map,
-                            &mut Planner::<16, 24>::new(map, cfg, start),
-                            600,
-                            |_, _| {},
-                        ),
-                        (true, true) => {
-                            run_spread(map, cfg, &mut Planner::<32, 20>::new(map, cfg, start), 600)
-                        }
-                        (false, true) => {
-                            run_spread(map, cfg, &mut Planner::<32, 24>::new(map, cfg, start), 600)
-                        }
-                    }
+                    run_case(map, cfg, spread, 600);
                     rows.push((horizon, unlimited_speed, spread, take()));
                 }
             }
@@ -1982,17 +1984,17 @@ mod tests {
     /// scored switch slot, the best weighted bin anywhere the camera can be
     /// by then — the sub-interval scan over that whole stretch, on the
     /// intervals looked up — is at most the bound. On the firmware map,
-    /// horizons 2, 7, 20 and 24 (steps past the switch-slot mask), at the scenario's speeds and with unlimited
-    /// speed, with the scenario's group and a spread one, the stand-off on
-    /// and off. The check must bite: the bound met exactly at some steps,
-    /// and below the step's count (the parts' gain) at many.
+    /// horizons 2, 7, 20 and 24 (steps past the switch-slot mask), at the
+    /// scenario's speeds and with unlimited speed, with the scenario's
+    /// group and a spread one, the stand-off on and off. The check must
+    /// bite: the bound met exactly at some steps, and below the step's
+    /// count (the parts' gain) at many.
     #[test]
     fn the_switch_slot_bound_holds_against_scanning_the_stretch() {
-        let bytes = include_bytes!("../../../firmware/data/map.mtr");
-        let mut words = std::vec![0u32; bytes.len().div_ceil(4)];
-        let buf: &mut [u8] = zerocopy::IntoBytes::as_mut_bytes(&mut words[..]);
-        buf[..bytes.len()].copy_from_slice(bytes);
-        let map = MtrMap::from_bytes(&buf[..bytes.len()]).expect("the firmware map loads");
+        with_firmware_map(switch_slot_bound_holds);
+    }
+
+    fn switch_slot_bound_holds(map: MtrMap) {
         let mut total = [0u64; 4];
         for horizon in [2u32, 7, 20, 24] {
             for unlimited_speed in [false, true] {
@@ -2004,34 +2006,8 @@ mod tests {
                             standoff,
                             ..config(&map)
                         };
-                        let start = start_pose(&map);
                         BOUNDS.with(|a| a.set([0; 4]));
-                        match (horizon <= 20, spread) {
-                            (true, true) => run_spread(
-                                map,
-                                cfg,
-                                &mut Planner::<32, 20>::new(map, cfg, start),
-                                400,
-                            ),
-                            (true, false) => run_with(
-                                map,
-                                &mut Planner::<16, 20>::new(map, cfg, start),
-                                400,
-                                |_, _| {},
-                            ),
-                            (false, true) => run_spread(
-                                map,
-                                cfg,
-                                &mut Planner::<32, 24>::new(map, cfg, start),
-                                400,
-                            ),
-                            (false, false) => run_with(
-                                map,
-                                &mut Planner::<16, 24>::new(map, cfg, start),
-                                400,
-                                |_, _| {},
-                            ),
-                        }
+                        run_case(map, cfg, spread, 400);
                         let v = BOUNDS.with(|a| a.get());
                         assert_eq!(
                             v[1], 0,
