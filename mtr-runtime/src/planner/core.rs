@@ -53,7 +53,8 @@ pub(crate) struct Neighbour {
 /// one call to the next, so they share one place (memory: the largest,
 /// not their sum).
 #[derive(Clone, Debug)]
-// Both variants are ~8 KiB at H = 20 (the point is to hold one of them).
+// The LP and the route search are ~8 KiB at H = 20, the cover 2 KiB (the
+// point is to hold one of them).
 #[allow(clippy::large_enum_variant)]
 enum Scratch<const H: usize> {
     Lp(Lp<H, H>),
@@ -764,8 +765,9 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         let (map, st, w) = (self.map, &mut *self.st, &mut self.w);
         let r_far = st.cfg.view.r_far;
         // Without a stand-off every weight is 1 and the per-part counts
-        // bound no better than the count (measured: they pruned nothing),
-        // so the cover is not kept then.
+        // alone bound little better than the count (in trials, counted
+        // without the weight, they stopped almost no switch slot), so the
+        // cover is not kept then.
         let mut cover = if st.tan_half > 0.0 {
             st.scratch.cover_cleared()
         } else {
