@@ -127,8 +127,9 @@ pub(crate) fn part_range(q: usize) -> (f32, f32) {
 const _: () = assert!(PARTS.is_power_of_two(), "parts are exact in f32");
 
 /// The part holding the quantized end `q`: its top three bits, which is
-/// `⌊u·PARTS⌋` for the parameter `u = q / 65535` it stands for (checked
-/// for every `q`); no float conversion in the lookup pass.
+/// `⌊u·PARTS⌋` clamped to the last part for the parameter `u = q / 65535`
+/// it stands for (checked for every `q`; `q = 65535`, `u = 1`, is in the
+/// last part); no float conversion in the lookup pass.
 #[inline]
 pub(crate) fn part_of_quantized(q: u16) -> usize {
     usize::from(q >> (16 - PARTS.trailing_zeros()))
