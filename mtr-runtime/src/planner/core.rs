@@ -6,7 +6,7 @@
 // parallel fixed arrays.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
-use super::cover::{Cover, PARTS, part_range};
+use super::cover::{Cover, part_range};
 use super::memory::{EMPTY, Work};
 use super::search::{
     Belief, MtrSet, SEARCH_AFTER, SEARCH_MTRS, SEARCH_STALL, SearchInfo, SearchScratch,
@@ -1036,7 +1036,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             return whole;
         };
         let mut best = 0u16;
-        for (q, &m) in row.iter().enumerate().take(PARTS) {
+        for (q, &m) in row.iter().enumerate() {
             let m = m.min(cnt);
             let (lo, hi) = part_range(q);
             let (a, z) = (ua.max(lo), ub.min(hi));
@@ -1743,7 +1743,6 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     }
 }
 
-/// Mean supporting-path length over the map's MTRs (1 cell when none).
 /// Where the camera can be `k` steps after starting anywhere in `r0` with
 /// reach `d` (a path parameter range, clamped to the path): within `k·d`,
 /// widened by far more than the windows' rounding.
@@ -1753,6 +1752,7 @@ fn reach(r0: (f32, f32), d: f32, k: usize) -> (f32, f32) {
     ((r0.0 - r).max(0.0), (r0.1 + r).min(1.0))
 }
 
+/// Mean supporting-path length over the map's MTRs (1 cell when none).
 fn mean_path_length(map: &MtrMap) -> f32 {
     let n = map.mtr_count();
     let mut sum = 0.0f32;

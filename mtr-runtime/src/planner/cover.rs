@@ -15,9 +15,9 @@
 //! intervals reach. Counted per part, the bound is the largest of each
 //! part's count times the weight's bound on that part.
 //!
-//! The table lives in the
-//! planner's stage scratch (it is only needed from the lookup pass to the
-//! switch slots' scoring), so it takes no memory of its own.
+//! The table lives in the planner's stage scratch (it is only needed from
+//! the lookup pass to the switch slots' scoring), so it takes no memory of
+//! its own.
 
 use super::{MAX_CAPACITY, MAX_NEIGHBOURS, SLOTS};
 
@@ -137,8 +137,8 @@ pub(crate) fn part_of_quantized(q: u16) -> usize {
 
 /// One more entry with quantized ends `s..=t` in `d`: every part from
 /// `s`'s to `t`'s. A parameter `u` with `s ≤ u ≤ t` lies in a part
-/// counted, since the part is monotone in the parameter. (Wrapping: the counts stay
-/// within `i16`, see [`Diff`]; no panic either way.)
+/// counted, since the part is monotone in the parameter. (Wrapping: the
+/// counts stay within `i16`, see [`Diff`]; no panic either way.)
 #[inline]
 fn add_to(d: &mut Diff, s: u16, t: u16) {
     let (a, z) = (part_of_quantized(s), part_of_quantized(t));
