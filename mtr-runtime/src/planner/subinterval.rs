@@ -113,6 +113,25 @@ fn ceil_in(x: f32, last: i32) -> i32 {
     t + i32::from((t as f32) < y)
 }
 
+/// The first bin in `jlo..=jhi` whose centre lies above `prev` (`jhi + 1`
+/// when none does), the same answer as trying the bins in turn from
+/// `jlo`, from at most two tries (a NaN `prev` tries them all and gets
+/// `jhi + 1`, as before). Bin `j`'s centre is above
+/// `prev` when `j + 0.5 > prev·BINS` (the product is exact), so no bin
+/// below `⌊prev·BINS⌋` is, and the centres increase: from there (or from
+/// `jlo`) the first try that holds is the answer.
+#[inline]
+fn first_above(prev: f32, jlo: usize, jhi: usize) -> usize {
+    let b = BINS as f32;
+    let above = |j: usize| (j as f32 + 0.5) / b > prev;
+    let guess = floor_in(prev * b, BINS as i32 - 1);
+    let mut j = guess.max(jlo as i32).min(jhi as i32) as usize;
+    while j <= jhi && !above(j) {
+        j += 1;
+    }
+    j
+}
+
 /// The winning bin of [`best_subinterval`] inside window `win`: `(index,
 /// weighted score, weight)`; `Some(None)` when intervals meet the window but
 /// cover no bin centre in it, `None` when none meets it. The winner is the
@@ -138,8 +157,11 @@ pub(crate) fn best_bin(
     bins[jlo..=jhi + 1].fill(0);
     let mut any = false;
     for &[s, t] in iv {
-        let lo = s.max(wlo);
-        let hi = t.min(whi);
+        // `s.max(wlo)` and `t.min(whi)` as selects: the same for a NaN end
+        // (the window's end; the window is not NaN here), and where they
+        // may differ, the sign of a zero, neither the test nor the bins do.
+        let lo = if s > wlo { s } else { wlo };
+        let hi = if t < whi { t } else { whi };
         if !(lo <= hi) {
             continue;
         }
@@ -174,7 +196,7 @@ pub(crate) fn best_bin(
     // same winner as scoring every bin, for a few weight evaluations instead
     // of one per bin.
     let centre = |j: usize| (j as f32 + 0.5) / b;
-    let split = (jlo..=jhi).find(|&j| centre(j) > prev).unwrap_or(jhi + 1);
+    let split = first_above(prev, jlo, jhi);
     let (mut left, mut right) = (split, split); // next: left − 1 and right
     let mut best: Option<(usize, f32, f32, f32)> = None;
     loop {
@@ -328,6 +350,51 @@ mod tests {
         let lo = libm::floorf(x).max(-1.0).min(last as f32 + 1.0) as i32;
         let hi = libm::ceilf(x).max(-1.0).min(last as f32 + 1.0) as i32;
         (lo, hi)
+    }
+
+    #[test]
+    fn first_above_is_the_first_bin_tried_in_turn() {
+        let b = BINS as f32;
+        let mut rng = Rng(0x5eed_ab0e);
+        let mut prevs: Vec<f32> = std::vec![
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            -0.0,
+            0.0,
+            -1.0,
+            2.0,
+            1.0,
+        ];
+        // Every bin centre and edge, and the floats either side of each.
+        for k in 0..=2 * BINS as u32 {
+            let x = k as f32 * 0.5 / b;
+            prevs.extend([
+                x,
+                f32::from_bits(x.to_bits() + 1),
+                f32::from_bits(x.to_bits().wrapping_sub(1)),
+            ]);
+        }
+        for _ in 0..20_000 {
+            prevs.push(rng.param());
+        }
+        let mut tried = 0;
+        for &prev in &prevs {
+            for _ in 0..8 {
+                let (a, z) = (rng.next() % BINS as u64, rng.next() % BINS as u64);
+                let (jlo, jhi) = (a.min(z) as usize, a.max(z) as usize);
+                let want = (jlo..=jhi)
+                    .find(|&j| (j as f32 + 0.5) / b > prev)
+                    .unwrap_or(jhi + 1);
+                assert_eq!(
+                    first_above(prev, jlo, jhi),
+                    want,
+                    "prev {prev:e}, {jlo}..={jhi}"
+                );
+                tried += 1;
+            }
+        }
+        assert!(tried > 20_000);
     }
 
     #[test]
