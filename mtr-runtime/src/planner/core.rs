@@ -152,6 +152,9 @@ pub(crate) struct State<'m, const H: usize> {
     sub: [(f32, f32); H],
     /// Targets with an interval, per slot and step (bound for pruning).
     cnt: [[u16; H]; SLOTS],
+    /// The slot and step whose intervals `Work::ivs` holds this frame
+    /// ([`Core::fill_slot_step`]), `None` when it holds something else.
+    ivs_at: Option<(u16, u16)>,
     bins: [i32; BINS + 1],
     /// The LP (on path) or the route search (off path).
     scratch: Scratch<H>,
@@ -236,6 +239,7 @@ impl<'m, const H: usize> State<'m, H> {
             n_slots: 0,
             sub: [(1.0, 0.0); H],
             cnt: [[0; H]; SLOTS],
+            ivs_at: None,
             bins: [0; BINS + 1],
             scratch: Scratch::LP,
             plan_x: [0.0; H],
@@ -741,6 +745,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// path) the unclipped interval is kept. O(1) per entry.
     fn lookup_intervals(&mut self, mtr: u32) {
         let (n, h) = (self.st.n, self.st.h);
+        self.st.ivs_at = None;
         if self.st.cfg.standoff {
             self.group_stats();
         }
@@ -1129,8 +1134,16 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         let m = self.st.slot_mtr[c];
         let lin = self.st.lin[c];
         let rf = self.st.cfg.view.r_far;
+        // Holding this slot's previous step: a target predicted in the
+        // same cell keeps its interval (the same entries, clipped alike).
+        let after = i
+            .checked_sub(1)
+            .filter(|&p| self.st.ivs_at == Some((c as u16, p as u16)));
         for k in 0..self.st.n {
             let cell = self.w.cell(k, i);
+            if after.is_some_and(|p| self.w.cell(k, p) == cell) {
+                continue;
+            }
             let mut v = EMPTY;
             // The lookup pass saw no entry for this slot: nothing to read
             // (a step the mask does not hold is always looked up).
@@ -1146,6 +1159,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             }
             self.w.ivs[k] = v;
         }
+        self.st.ivs_at = Some((c as u16, i as u16));
     }
 
     fn follow(&mut self, mtr: u32, x0: f32, status: &mut Status) -> u32 {
