@@ -6,6 +6,7 @@
 // parallel fixed arrays.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
+use super::cells::{CellCache, CellRead};
 use super::cover::{Cover, part_range};
 use super::memory::{EMPTY, Work};
 use super::search::{
@@ -46,21 +47,32 @@ pub(crate) struct Neighbour {
     gap: f32,
 }
 
-/// Working memory that one stage at a time uses: the switch slots' cover
-/// (on path, from the lookup pass to the switch slots' scoring), the LP
+/// Working memory that one stage at a time uses: the lookup pass's cell
+/// reads and the switch slots' cover (on path, from the lookup pass to the
+/// switch slots' scoring), the LP
 /// (on path, where the chain pass falls short), the route search (off
 /// path, [`Router`]) or the searching camera's. None keeps anything from
 /// one call to the next, so they share one place (memory: the largest,
 /// not their sum).
 #[derive(Clone, Debug)]
-// The LP and the route search are ~8 KiB at H = 20, the cover 2 KiB (the
-// point is to hold one of them).
+// The LP and the route search are ~8 KiB at H = 20, the cover and the
+// cell reads 7.4 KiB together (the point is to hold one of them).
 #[allow(clippy::large_enum_variant)]
 enum Scratch<const H: usize> {
     Lp(Lp<H, H>),
     Route(Router),
     Search(SearchScratch),
-    Cover(Cover<H>),
+    Lookup(Lookup<H>),
+}
+
+/// The on-path lookup's scratch: the cell reads and the switch slots'
+/// cover, kept only with a stand-off (`weighs`; see
+/// [`Core::lookup_intervals`]).
+#[derive(Clone, Debug)]
+struct Lookup<const H: usize> {
+    cells: CellCache,
+    cover: Cover<H>,
+    weighs: bool,
 }
 
 impl<const H: usize> Scratch<H> {
@@ -83,30 +95,57 @@ impl<const H: usize> Scratch<H> {
         }
     }
 
-    /// The switch slots' cover, all counts 0 (made so in place when it
-    /// had the place already).
-    fn cover_cleared(&mut self) -> Option<&mut Cover<H>> {
+    /// The lookup's scratch, nothing read and all counts 0 (made so in
+    /// place when it had the place already); the cover is kept when
+    /// `weighs`.
+    fn lookup_cleared(&mut self, weighs: bool) -> Option<&mut Lookup<H>> {
         match self {
-            Scratch::Cover(c) => c.clear(),
-            _ => *self = Scratch::Cover(Cover::ZERO),
+            Scratch::Lookup(l) => {
+                l.cells.clear();
+                if weighs {
+                    l.cover.clear();
+                }
+            }
+            _ => {
+                *self = Scratch::Lookup(Lookup {
+                    cells: CellCache::ZERO,
+                    cover: Cover::ZERO,
+                    weighs: false,
+                })
+            }
         }
-        self.cover_mut()
-    }
-
-    /// The switch slots' cover, where it has the place.
-    #[inline]
-    fn cover_mut(&mut self) -> Option<&mut Cover<H>> {
         match self {
-            Scratch::Cover(c) => Some(c),
+            Scratch::Lookup(l) => {
+                l.weighs = weighs;
+                Some(l)
+            }
             _ => None,
         }
     }
 
-    /// The switch slots' cover, where it has the place.
+    /// The lookup's scratch, where it has the place.
+    #[inline]
+    fn lookup_mut(&mut self) -> Option<&mut Lookup<H>> {
+        match self {
+            Scratch::Lookup(l) => Some(l),
+            _ => None,
+        }
+    }
+
+    /// The switch slots' cover, where it has the place and is kept.
+    #[inline]
+    fn cover_mut(&mut self) -> Option<&mut Cover<H>> {
+        match self {
+            Scratch::Lookup(l) if l.weighs => Some(&mut l.cover),
+            _ => None,
+        }
+    }
+
+    /// The switch slots' cover, where it has the place and is kept.
     #[inline]
     fn cover(&self) -> Option<&Cover<H>> {
         match self {
-            Scratch::Cover(c) => Some(c),
+            Scratch::Lookup(l) if l.weighs => Some(&l.cover),
             _ => None,
         }
     }
@@ -728,10 +767,12 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// The pass also records, per target and step, which switch slots have
     /// an entry (`Work::sw`; during the probe steps it holds the neighbours
     /// with one, turned into slot bits once the slots are chosen), so
-    /// [`Core::fill_slot_step`] reads only the cells that have one. A target
-    /// predicted in the same cell as at its last step read (a slow or
-    /// stopped target, one held at a wall) reuses what that read gave: a
-    /// quarter to a half of the lookups on the bundled maps.
+    /// [`Core::fill_slot_step`] reads only the cells that have one. The
+    /// other steps are looked up step by step, all targets at each, and a
+    /// cell's read is kept for the frame ([`super::cells`]): the group's
+    /// targets share cells at one step, and a slow or stopped target (one
+    /// held at a wall) stays in its cell from one step to the next, so on
+    /// the bundled maps most reads at 50 and 100 targets are found there.
     ///
     /// Range clipping: an MTR interval only says "in line of sight"; in an
     /// open room it is the whole path, although most of it is beyond
@@ -776,11 +817,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         // alone bound little better than the count (in trials, counted
         // without the weight, they stopped almost no switch slot), so the
         // cover is not kept then.
-        let mut cover = if st.tan_half > 0.0 {
-            st.scratch.cover_cleared()
-        } else {
-            None
-        };
+        st.scratch.lookup_cleared(st.tan_half > 0.0);
+        let mut cover = st.scratch.cover_mut();
         for k in 0..n {
             // Until the slots are chosen, each probe's word holds the
             // neighbours this target's cell has an entry for.
@@ -844,26 +882,29 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         }
         let last = self.st.slot_mtr[..ns].iter().copied().max().unwrap_or(0);
         let (map, st, w) = (self.map, &mut *self.st, &mut self.w);
-        let mut cover = st.scratch.cover_mut();
-        for k in 0..n {
-            // What the last cell read for this target gave (the slots with
-            // an entry as bits, slot 0's interval, the switch slots'
-            // quantized ends): a later step predicted in the same cell gets
-            // the same without reading it again. It starts as `u32::MAX` with
-            // nothing in it, which is what that cell (off the table) reads.
-            let mut memo_cell = u32::MAX;
-            let mut memo_v0 = EMPTY;
-            let mut memo_has = 0u32;
-            let mut memo_ends = [(0u16, 0u16); SLOTS];
-            for i in 0..h {
-                if i == probe[0] || i == probe[1] {
-                    continue;
-                }
+        let (mut cells, mut cover) = match st.scratch.lookup_mut() {
+            Some(l) => (Some(&mut l.cells), l.weighs.then_some(&mut l.cover)),
+            None => (None, None),
+        };
+        // Step by step, every target at each: the group's targets share
+        // cells at one step, so the frame's cell reads are found again.
+        let mut memo_ends = [(0u16, 0u16); SLOTS];
+        for i in 0..h {
+            if i == probe[0] || i == probe[1] {
+                continue;
+            }
+            for k in 0..n {
                 let cell = w.cell(k, i);
-                if cell != memo_cell {
-                    memo_cell = cell;
-                    memo_v0 = EMPTY;
-                    memo_has = 0;
+                let (memo_has, memo_v0);
+                if let Some(r) = cells.as_deref().and_then(|cc| cc.get(cell)) {
+                    memo_has = r.has();
+                    memo_v0 = r.v0;
+                    for (c, end) in memo_ends.iter_mut().enumerate().skip(1) {
+                        *end = r.ends(c);
+                    }
+                } else {
+                    let mut v0 = EMPTY;
+                    let mut has = 0u32;
                     let mut q = [f32::NAN; 2];
                     for e in map.raw_entries(cell) {
                         if e.mtr > last {
@@ -876,16 +917,20 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                                         q = map.cell_center(cell);
                                     }
                                     let (s, t) = (dequantize(e.s), dequantize(e.t));
-                                    memo_v0 = st.lin[0].clip(q, s, t, r_far);
-                                    memo_has |= 1;
-                                } else if memo_has & (1 << c) == 0 {
+                                    v0 = st.lin[0].clip(q, s, t, r_far);
+                                    has |= 1;
+                                } else if has & (1 << c) == 0 {
                                     // One count per target, as for slot 0.
-                                    memo_has |= 1 << c;
+                                    has |= 1 << c;
                                     memo_ends[c] = (e.s, e.t);
                                 }
                             }
                         }
                     }
+                    if let Some(cc) = cells.as_deref_mut() {
+                        cc.put(cell, CellRead::new(v0, has, &memo_ends));
+                    }
+                    (memo_has, memo_v0) = (has, v0);
                 }
                 if memo_has & 1 != 0 {
                     let slot = &mut w.iv0[i * w.cap + k];

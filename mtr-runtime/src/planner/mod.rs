@@ -121,6 +121,7 @@
 // parallel fixed arrays.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
+mod cells;
 mod core;
 mod cover;
 pub mod memory;
