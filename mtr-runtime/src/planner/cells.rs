@@ -1,15 +1,16 @@
 //! What each cell's entries gave the slots this frame, so a cell read for
 //! one target or step is not read again for another.
 //!
-//! **In:** the lookup pass's reads (a cell, and what its entries give slot
-//! 0 and the switch slots). **Out:** the same read for a later target or
+//! **In:** the lookup pass's reads at the non-probe steps (a cell, and what
+//! its entries give slot 0 and the switch slots). **Out:** the same read for a later target or
 //! step predicted in that cell ([`CellCache::get`]).
 //!
 //! Why: a group walks in a few dozen cells, so most of the n·h predicted
 //! cells of a frame are cells another target (or the same one, at another
-//! step) was predicted in too; on the bundled maps at 50 and 100 targets,
-//! two thirds or more of the reads the lookup pass makes are of a cell it
-//! already read that frame. A read depends on the cell alone (slot 0's
+//! step) was predicted in too: on the bundled maps at 50 and 100 targets,
+//! half to three quarters of the reads left once a target reused its own
+//! previous step's read were of a cell read before that frame (counted
+//! before this table). A read depends on the cell alone (slot 0's
 //! interval is range-clipped from the cell's centre, with the frame's
 //! linearisation), so its result can be kept.
 //!
@@ -138,9 +139,13 @@ impl CellCache {
         (p.key == cell.wrapping_add(1) && p.key != 0).then_some(p.read)
     }
 
-    /// Holds `read` as `cell`'s, in the place of whatever was there.
+    /// Holds `read` as `cell`'s, in the place of whatever was there (not
+    /// for `u32::MAX`, which is never held).
     #[inline]
     pub(crate) fn put(&mut self, cell: u32, read: CellRead) {
+        if cell == u32::MAX {
+            return;
+        }
         if let Some(p) = self.places.get_mut(Self::place(cell)) {
             *p = Place {
                 key: cell.wrapping_add(1),
@@ -186,8 +191,11 @@ mod tests {
                 let ends = core::array::from_fn(|_| (rng.next() as u16, rng.next() as u16));
                 let read = CellRead::new([rng.f(), rng.f()], rng.next() as u32, &ends);
                 cache.put(cell, read);
-                all.insert(cell, read);
-                owner.insert(CellCache::place(cell), cell);
+                // `u32::MAX` is never held: putting it changes nothing.
+                if cell != u32::MAX {
+                    all.insert(cell, read);
+                    owner.insert(CellCache::place(cell), cell);
+                }
             } else {
                 let got = cache.get(cell);
                 if let Some(r) = got {

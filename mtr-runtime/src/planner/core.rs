@@ -56,7 +56,7 @@ pub(crate) struct Neighbour {
 /// not their sum).
 #[derive(Clone, Debug)]
 // The LP and the route search are ~8 KiB at H = 20, the cover and the
-// cell reads 7.4 KiB together (the point is to hold one of them).
+// cell reads 8.0 KiB together (the point is to hold one of them).
 #[allow(clippy::large_enum_variant)]
 enum Scratch<const H: usize> {
     Lp(Lp<H, H>),
@@ -192,8 +192,9 @@ pub(crate) struct State<'m, const H: usize> {
     /// Targets with an interval, per slot and step (bound for pruning).
     cnt: [[u16; H]; SLOTS],
     /// The slot and step whose intervals `Work::ivs` holds this frame
-    /// ([`Core::fill_slot_step`]), `None` when it holds something else.
-    ivs_at: Option<(u16, u16)>,
+    /// ([`Core::fill_slot_step`]) as [`ivs_key`], 0 when it holds something
+    /// else. (One `u16`, which the state's padding holds for every H.)
+    ivs_at: u16,
     bins: [i32; BINS + 1],
     /// The LP (on path) or the route search (off path).
     scratch: Scratch<H>,
@@ -278,7 +279,7 @@ impl<'m, const H: usize> State<'m, H> {
             n_slots: 0,
             sub: [(1.0, 0.0); H],
             cnt: [[0; H]; SLOTS],
-            ivs_at: None,
+            ivs_at: 0,
             bins: [0; BINS + 1],
             scratch: Scratch::LP,
             plan_x: [0.0; H],
@@ -786,7 +787,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// path) the unclipped interval is kept. O(1) per entry.
     fn lookup_intervals(&mut self, mtr: u32) {
         let (n, h) = (self.st.n, self.st.h);
-        self.st.ivs_at = None;
+        self.st.ivs_at = 0;
         if self.st.cfg.standoff {
             self.group_stats();
         }
@@ -1183,7 +1184,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         // same cell keeps its interval (the same entries, clipped alike).
         let after = i
             .checked_sub(1)
-            .filter(|&p| self.st.ivs_at == Some((c as u16, p as u16)));
+            .filter(|&p| ivs_key(c, p).is_some_and(|key| key == self.st.ivs_at));
         for k in 0..self.st.n {
             let cell = self.w.cell(k, i);
             if after.is_some_and(|p| self.w.cell(k, p) == cell) {
@@ -1204,7 +1205,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             }
             self.w.ivs[k] = v;
         }
-        self.st.ivs_at = Some((c as u16, i as u16));
+        self.st.ivs_at = ivs_key(c, i).unwrap_or(0);
     }
 
     fn follow(&mut self, mtr: u32, x0: f32, status: &mut Status) -> u32 {
@@ -1834,6 +1835,12 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         let jj = (i + count).saturating_sub(1);
         wrap_angle(0.5 * (ai(i) + at(jj)))
     }
+}
+
+/// `State::ivs_at`'s key for slot `c` at step `i`: at least 1 (0 is "none"),
+/// `None` past what a `u16` holds (that step is then never reused).
+fn ivs_key(c: usize, i: usize) -> Option<u16> {
+    u16::try_from(i.checked_mul(SLOTS)?.checked_add(c)?.checked_add(1)?).ok()
 }
 
 /// Where the camera can be `k` steps after starting anywhere in `r0` with
