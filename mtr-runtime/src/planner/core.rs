@@ -748,6 +748,13 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             *q = map.cell_center(cell);
         }
         let v = lin0.clip(*q, dequantize(e.s), dequantize(e.t), r_far);
+        Self::set_iv0(w, cnt0, k, i, v);
+    }
+
+    /// Writes `v` as slot 0's interval of target `k` at step `i`, counting
+    /// the target in `cnt0` (slot 0's count at step `i`) the first time.
+    #[inline]
+    fn set_iv0(w: &mut Work, cnt0: &mut u16, k: usize, i: usize, v: [f32; 2]) {
         let slot = &mut w.iv0[i * w.cap + k];
         if slot[0] > slot[1] {
             *cnt0 += 1;
@@ -889,18 +896,19 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         };
         // Step by step, every target at each: the group's targets share
         // cells at one step, so the frame's cell reads are found again.
-        let mut memo_ends = [(0u16, 0u16); SLOTS];
+        // The switch slots' ends of the read in hand (index 0 unused).
+        let mut read_ends = [(0u16, 0u16); SLOTS];
         for i in 0..h {
             if i == probe[0] || i == probe[1] {
                 continue;
             }
             for k in 0..n {
                 let cell = w.cell(k, i);
-                let (memo_has, memo_v0);
+                let (read_has, read_v0);
                 if let Some(r) = cells.as_deref().and_then(|cc| cc.get(cell)) {
-                    memo_has = r.has();
-                    memo_v0 = r.v0;
-                    for (c, end) in memo_ends.iter_mut().enumerate().skip(1) {
+                    read_has = r.has();
+                    read_v0 = r.v0;
+                    for (c, end) in read_ends.iter_mut().enumerate().skip(1) {
                         *end = r.ends(c);
                     }
                 } else {
@@ -923,31 +931,27 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                                 } else if has & (1 << c) == 0 {
                                     // One count per target, as for slot 0.
                                     has |= 1 << c;
-                                    memo_ends[c] = (e.s, e.t);
+                                    read_ends[c] = (e.s, e.t);
                                 }
                             }
                         }
                     }
                     if let Some(cc) = cells.as_deref_mut() {
-                        cc.put(cell, CellRead::new(v0, has, &memo_ends));
+                        cc.put(cell, CellRead::new(v0, has, &read_ends));
                     }
-                    (memo_has, memo_v0) = (has, v0);
+                    (read_has, read_v0) = (has, v0);
                 }
-                if memo_has & 1 != 0 {
-                    let slot = &mut w.iv0[i * w.cap + k];
-                    if slot[0] > slot[1] {
-                        st.cnt[0][i] += 1;
-                    }
-                    *slot = memo_v0;
+                if read_has & 1 != 0 {
+                    Self::set_iv0(w, &mut st.cnt[0][i], k, i, read_v0);
                 }
-                let mut bits = memo_has & !1;
+                let mut bits = read_has & !1;
                 while bits != 0 {
                     let c = bits.trailing_zeros() as usize;
                     bits &= bits - 1;
                     st.cnt[c][i] += 1;
                     w.set_has(k, c, i);
                     if let Some(cv) = cover.as_deref_mut() {
-                        let (s, t) = memo_ends[c];
+                        let (s, t) = read_ends[c];
                         cv.add(c, i, s, t);
                     }
                 }

@@ -486,9 +486,10 @@ impl Stretch {
     /// Bounds `(lo, hi)` on the computed terms at every parameter in
     /// `a..=z`, which must meet the stretch (the whole stretch for its own
     /// ends; the part outside it is clamped off, and a range wholly
-    /// outside would be bounded from quadratics not made for it). The part's ends in `v` are widened by 10⁻⁶, more
-    /// than the rounding of `a − ua` (a bound over a larger part holds on
-    /// the smaller one); the stretch's own ends are not moved.
+    /// outside would be bounded from quadratics not made for it). The
+    /// part's ends in `v` are widened by 10⁻⁶, more than the rounding of
+    /// `a − ua` (a bound over a larger part holds on the smaller one); the
+    /// stretch's own ends are not moved.
     fn bounds(&self, a: f32, z: f32) -> (Terms, Terms) {
         let v0 = if a <= self.ua {
             0.0

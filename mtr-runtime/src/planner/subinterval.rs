@@ -35,7 +35,7 @@ pub(crate) fn best_subinterval(
         let &[s, t] = iv.iter().find(|[s, t]| s.max(wlo) <= t.min(whi))?;
         return Some((s.max(wlo), t.min(whi), 1, (s, t)));
     };
-    let c = (j as f32 + 0.5) / b;
+    let c = bin_centre(j);
     let (mut s, mut t) = (0.0f32, 1.0f32);
     for &[a, z] in iv {
         if a <= c && c <= z {
@@ -113,6 +113,13 @@ fn ceil_in(x: f32, last: i32) -> i32 {
     t + i32::from((t as f32) < y)
 }
 
+/// The centre of bin `j` (of [`BINS`] per path), exact in `f32`.
+/// [Unit: path parameter]
+#[inline]
+fn bin_centre(j: usize) -> f32 {
+    (j as f32 + 0.5) / BINS as f32
+}
+
 /// The first bin in `jlo..=jhi` whose centre lies above `prev` (`jhi + 1`
 /// when none does), the same answer as trying the bins in turn from
 /// `jlo`, from at most two tries (a NaN `prev` tries them all and gets
@@ -122,9 +129,8 @@ fn ceil_in(x: f32, last: i32) -> i32 {
 /// `jlo`) the first try that holds is the answer.
 #[inline]
 fn first_above(prev: f32, jlo: usize, jhi: usize) -> usize {
-    let b = BINS as f32;
-    let above = |j: usize| (j as f32 + 0.5) / b > prev;
-    let guess = floor_in(prev * b, BINS as i32 - 1);
+    let above = |j: usize| bin_centre(j) > prev;
+    let guess = floor_in(prev * BINS as f32, BINS as i32 - 1);
     let mut j = guess.max(jlo as i32).min(jhi as i32) as usize;
     while j <= jhi && !above(j) {
         j += 1;
@@ -195,13 +201,12 @@ pub(crate) fn best_bin(
     // below the best score and stops once the best reaches the ceiling: the
     // same winner as scoring every bin, for a few weight evaluations instead
     // of one per bin.
-    let centre = |j: usize| (j as f32 + 0.5) / b;
     let split = first_above(prev, jlo, jhi);
     let (mut left, mut right) = (split, split); // next: left − 1 and right
     let mut best: Option<(usize, f32, f32, f32)> = None;
     loop {
-        let l_off = (left > jlo).then(|| (centre(left - 1) - prev).abs());
-        let r_off = (right <= jhi).then(|| (centre(right) - prev).abs());
+        let l_off = (left > jlo).then(|| (bin_centre(left - 1) - prev).abs());
+        let r_off = (right <= jhi).then(|| (bin_centre(right) - prev).abs());
         let (j, off) = match (l_off, r_off) {
             (Some(lo), Some(ro)) if lo <= ro => (left - 1, lo),
             (_, Some(ro)) => (right, ro),
@@ -221,11 +226,11 @@ pub(crate) fn best_bin(
             if bb.1 >= top {
                 break;
             }
-            if (run as f32) < bb.1 || so.below(centre(j), run as f32, bb.1) {
+            if (run as f32) < bb.1 || so.below(bin_centre(j), run as f32, bb.1) {
                 continue;
             }
         }
-        let w = so.weight(centre(j));
+        let w = so.weight(bin_centre(j));
         let score = run as f32 * w;
         if best.is_none_or(|bb| score > bb.1 || (score == bb.1 && off < bb.2)) {
             best = Some((j, score, off, w));
