@@ -21,6 +21,16 @@
 //! one took is read again. It lives in the planner's stage scratch beside
 //! the switch slots' cover (both only live from the lookup pass on), so it
 //! takes no memory of its own.
+//!
+//! **After the lookup pass** the same places hold the switch slots'
+//! intervals, one cell and one slot a place ([`CellCache::put_slot`],
+//! [`CellCache::get_slot`]): a switch slot's table is rebuilt step by step
+//! when its bound can beat staying (`Core::fill_slot_step`), and its
+//! interval in a cell, range-clipped from the cell's centre with the slot's
+//! linearisation, depends on the cell and the slot alone for the frame, so
+//! a cell another target or step was predicted in is not read again. Such a
+//! place is tagged [`SLOT_READ`] with the slot, which no read of the pass
+//! carries, so neither kind is taken for the other.
 
 use super::SLOTS;
 
@@ -30,9 +40,14 @@ use super::cover::PARTS;
 const PART_BITS: u32 = PARTS.trailing_zeros();
 
 const _: () = assert!(
-    SLOTS + 2 * (SLOTS - 1) * PART_BITS as usize <= 32,
-    "a read's slots and parts fit a u32"
+    SLOTS + 2 * (SLOTS - 1) * (PART_BITS as usize) < 32,
+    "a read's slots and parts fit a u32 below its top bit (`SLOT_READ`)"
 );
+
+/// The tag of a place holding a switch slot's interval (with the slot in
+/// the low bits): the top bit of the word, which the lookup pass's reads
+/// never set.
+const SLOT_READ: u32 = 1 << 31;
 
 /// Cells the cache holds. [Size: 16 bytes each]
 pub(crate) const CACHED_CELLS: usize = 384;
@@ -136,7 +151,25 @@ impl CellCache {
     #[inline]
     pub(crate) fn get(&self, cell: u32) -> Option<CellRead> {
         let p = self.places.get(Self::place(cell))?;
-        (p.key == cell.wrapping_add(1) && p.key != 0).then_some(p.read)
+        (p.key == cell.wrapping_add(1) && p.key != 0 && p.read.info & SLOT_READ == 0)
+            .then_some(p.read)
+    }
+
+    /// Switch slot `c`'s interval in `cell` (as [`Self::put_slot`] held
+    /// it) if it is held; never for `u32::MAX`.
+    #[inline]
+    pub(crate) fn get_slot(&self, cell: u32, c: usize) -> Option<[f32; 2]> {
+        let p = self.places.get(Self::place(cell))?;
+        let tag = SLOT_READ | c as u32;
+        (p.key == cell.wrapping_add(1) && p.key != 0 && p.read.info == tag).then_some(p.read.v0)
+    }
+
+    /// Holds `v` as switch slot `c`'s interval in `cell` (`c < SLOTS`), in
+    /// the place of whatever was there.
+    #[inline]
+    pub(crate) fn put_slot(&mut self, cell: u32, c: usize, v: [f32; 2]) {
+        let info = SLOT_READ | c as u32;
+        self.put(cell, CellRead { v0: v, info });
     }
 
     /// Holds `read` as `cell`'s, in the place of whatever was there (not
@@ -217,6 +250,77 @@ mod tests {
             }
         }
         assert!(hits > 10_000 && held == hits, "{hits} hits, {held} held");
+    }
+
+    /// What a place was last written with: a pass read of a cell, or a
+    /// switch slot's interval in a cell.
+    #[derive(Clone, Copy, PartialEq, Debug)]
+    enum Last {
+        Pass(u32),
+        Slot(u32, usize),
+    }
+
+    #[test]
+    fn slot_intervals_and_pass_reads_are_never_taken_for_each_other() {
+        let mut rng = Rng(0x5eed_5107);
+        let mut cache = CellCache::ZERO;
+        let mut pass: HashMap<u32, CellRead> = HashMap::new();
+        let mut slot: HashMap<(u32, usize), [u32; 2]> = HashMap::new();
+        let mut owner: HashMap<usize, Last> = HashMap::new();
+        let (mut slot_hits, mut pass_hits) = (0, 0);
+        for round in 0..300_000u32 {
+            if round % 5_000 == 0 {
+                cache.clear();
+                pass.clear();
+                slot.clear();
+                owner.clear();
+            }
+            let cell = (rng.next() % 500) as u32;
+            let c = 1 + (rng.next() % (SLOTS as u64 - 1)) as usize;
+            let at = CellCache::place(cell);
+            match rng.next() % 4 {
+                0 => {
+                    // Every bit of `has` set: the most a pass read's word holds.
+                    let ends = core::array::from_fn(|_| (rng.next() as u16, rng.next() as u16));
+                    let read = CellRead::new([rng.f(), rng.f()], u32::MAX, &ends);
+                    cache.put(cell, read);
+                    pass.insert(cell, read);
+                    owner.insert(at, Last::Pass(cell));
+                }
+                1 => {
+                    let v = [rng.f(), rng.f()];
+                    cache.put_slot(cell, c, v);
+                    slot.insert((cell, c), v.map(f32::to_bits));
+                    owner.insert(at, Last::Slot(cell, c));
+                }
+                2 => {
+                    let got = cache.get_slot(cell, c);
+                    let last = owner.get(&at).copied();
+                    assert_eq!(
+                        got.is_some(),
+                        last == Some(Last::Slot(cell, c)),
+                        "{cell} {c}"
+                    );
+                    if let Some(v) = got {
+                        slot_hits += 1;
+                        assert_eq!(Some(&v.map(f32::to_bits)), slot.get(&(cell, c)));
+                    }
+                }
+                _ => {
+                    let got = cache.get(cell);
+                    let last = owner.get(&at).copied();
+                    assert_eq!(got.is_some(), last == Some(Last::Pass(cell)), "{cell}");
+                    if let Some(r) = got {
+                        pass_hits += 1;
+                        assert_eq!(Some(&r), pass.get(&cell));
+                    }
+                }
+            }
+        }
+        assert!(
+            slot_hits > 5_000 && pass_hits > 5_000,
+            "{slot_hits} {pass_hits}"
+        );
     }
 
     #[test]

@@ -1184,39 +1184,52 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// `ivs`: the same lookups and range clipping as the pass in
     /// [`Core::lookup_intervals`], redone on demand so only slot 0's table
     /// is kept (a switch slot is looked at only when its bound can beat
-    /// staying).
+    /// staying). A cell's interval, once read for the frame, is found again
+    /// in the lookup scratch's cell table ([`CellCache::get_slot`]).
     // Not inlined: see `step_most`.
     #[inline(never)]
     fn fill_slot_step(&mut self, c: usize, i: usize) {
-        let m = self.st.slot_mtr[c];
-        let lin = self.st.lin[c];
-        let rf = self.st.cfg.view.r_far;
+        let (map, st, w) = (self.map, &mut *self.st, &mut self.w);
+        let m = st.slot_mtr[c];
+        let lin = st.lin[c];
+        let rf = st.cfg.view.r_far;
         // Holding this slot's previous step: a target predicted in the
         // same cell keeps its interval (the same entries, clipped alike).
         let after = i
             .checked_sub(1)
-            .filter(|&p| ivs_key(c, p).is_some_and(|key| key == self.st.ivs_at));
-        for k in 0..self.st.n {
-            let cell = self.w.cell(k, i);
-            if after.is_some_and(|p| self.w.cell(k, p) == cell) {
+            .filter(|&p| ivs_key(c, p).is_some_and(|key| key == st.ivs_at));
+        let mut cells = st.scratch.lookup_mut().map(|l| &mut l.cells);
+        for k in 0..st.n {
+            let cell = w.cell(k, i);
+            if after.is_some_and(|p| w.cell(k, p) == cell) {
                 continue;
             }
             let mut v = EMPTY;
             // The lookup pass saw no entry for this slot: nothing to read
             // (a step the mask does not hold is always looked up).
-            let may = self.w.may_have(k, c, i);
+            let may = w.may_have(k, c, i);
             #[cfg(test)]
-            tests::audit(may, i, self.map.entries(cell).any(|e| e.mtr == m));
-            // Increasing MTR ids: the first id ≥ m ends the search.
-            if may
-                && let Some(e) = self.map.entries(cell).find(|e| e.mtr >= m)
-                && e.mtr == m
-            {
-                v = lin.clip(self.map.cell_center(cell), e.s, e.t, rf);
+            tests::audit(may, i, map.entries(cell).any(|e| e.mtr == m));
+            if may {
+                if let Some(held) = cells.as_deref().and_then(|cc| cc.get_slot(cell, c)) {
+                    v = held;
+                } else {
+                    // Increasing MTR ids: the first id ≥ m ends the search.
+                    if let Some(e) = map.entries(cell).find(|e| e.mtr >= m)
+                        && e.mtr == m
+                    {
+                        v = lin.clip(map.cell_center(cell), e.s, e.t, rf);
+                    }
+                    if let Some(cc) = cells.as_deref_mut() {
+                        cc.put_slot(cell, c, v);
+                    }
+                }
             }
-            self.w.ivs[k] = v;
+            if let Some(iv) = w.ivs.get_mut(k) {
+                *iv = v;
+            }
         }
-        self.st.ivs_at = ivs_key(c, i).unwrap_or(0);
+        st.ivs_at = ivs_key(c, i).unwrap_or(0);
     }
 
     fn follow(&mut self, mtr: u32, x0: f32, status: &mut Status) -> u32 {
