@@ -14,6 +14,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 #![deny(clippy::indexing_slicing)]
 
+use crate::fmath::sqrt;
 use crate::map::MtrMap;
 
 /// Velocity `v` with its length clipped to `vmax` (NaN / inf → 0).
@@ -23,7 +24,7 @@ pub fn clip_speed(v: [f32; 2], vmax: f32) -> [f32; 2] {
     }
     let s2 = v[0] * v[0] + v[1] * v[1];
     if s2 > vmax * vmax {
-        let k = vmax / libm::sqrtf(s2);
+        let k = vmax / sqrt(s2);
         [v[0] * k, v[1] * k]
     } else {
         v
@@ -46,6 +47,12 @@ pub fn advance(map: &MtrMap, p: [f32; 2], v: [f32; 2], dt: f32) -> ([f32; 2], [f
 /// `advance` and `cell_xy`, with the lookups the step already made reused:
 /// a prediction over h steps needs about one cell lookup per step instead
 /// of three).
+///
+/// Inlined where it is called: the planner predicts every target at every
+/// step of the horizon, and most steps take the fast path, whose work is a
+/// few comparisons and one cell lookup; the sub-steps are a function of
+/// their own.
+#[inline]
 pub fn advance_tracked(
     map: &MtrMap,
     p: [f32; 2],
@@ -53,8 +60,6 @@ pub fn advance_tracked(
     v: [f32; 2],
     dt: f32,
 ) -> ([f32; 2], [f32; 2], Option<(u32, u32)>) {
-    let mut v = v;
-    let mut p = p;
     let cs = map.cell_size();
     let dx = v[0] * dt;
     let dy = v[1] * dt;
@@ -82,7 +87,23 @@ pub fn advance_tracked(
             return (q, v, Some((qx, qy)));
         }
     }
-    let len = libm::sqrtf(len2);
+    sub_steps(map, p, v, dt, len2)
+}
+
+/// [`advance_tracked`] past its fast path: the step in sub-steps of at
+/// most half a cell, sliding along obstacles (see the module overview);
+/// `len2 = |v·dt|² > 0`.
+#[inline(never)]
+fn sub_steps(
+    map: &MtrMap,
+    p: [f32; 2],
+    v: [f32; 2],
+    dt: f32,
+    len2: f32,
+) -> ([f32; 2], [f32; 2], Option<(u32, u32)>) {
+    let (mut p, mut v) = (p, v);
+    let cs = map.cell_size();
+    let len = sqrt(len2);
     let subs = libm::ceilf(len / (0.5 * cs)).clamp(1.0, 16.0);
     let h = dt / subs;
     let mut k = 0.0;

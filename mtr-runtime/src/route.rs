@@ -17,6 +17,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 #![deny(clippy::indexing_slicing)]
 
+use crate::fmath::sqrt;
 use crate::map::MtrMap;
 
 /// Most search nodes. Memory ≈ 24 B per node (node, heap entry) + 4 B per
@@ -196,7 +197,7 @@ impl Router {
         let gp = goal;
         let hdist = |p: [f32; 2]| {
             let (dx, dy) = (p[0] - gp[0], p[1] - gp[1]);
-            libm::sqrtf(dx * dx + dy * dy)
+            sqrt(dx * dx + dy * dy)
         };
         self.table = [NONE; TABLE];
         self.closed = [0; ROUTE_NODES / 32];

@@ -17,7 +17,7 @@ use super::subinterval::{best_subinterval, round_count};
 use super::{BINS, MAX_NEIGHBOURS, PlannerConfig, SLOTS, Status, StepOutput, TargetObs};
 use crate::camera::{CameraPose, sees, wrap_angle};
 use crate::chain::{Direction, solve_chain};
-use crate::fmath::{max_sel, min_sel};
+use crate::fmath::{self, max_sel, min_sel};
 use crate::ghost::{ghost_radius, place_ghosts};
 use crate::lp::{Lp, LpStatus};
 use crate::map::MtrMap;
@@ -478,7 +478,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 }
             }
             self.st.last_vel = [vx / k, vy / k];
-            self.st.last_spread = libm::sqrtf(spread);
+            self.st.last_spread = fmath::sqrt(spread);
             let a = self.w.pos.get(best).copied().unwrap_or(c);
             self.st.last_anchor = Some(a);
             Some(a)
@@ -613,7 +613,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         }
         let step = self.st.cfg.camera_speed * self.st.cfg.dt;
         let p = self.st.pose.pos;
-        let dist = libm::sqrtf(sq(gp[0] - p[0]) + sq(gp[1] - p[1]));
+        let dist = fmath::sqrt(sq(gp[0] - p[0]) + sq(gp[1] - p[1]));
         if self.st.cfg.unlimited_speed || (dist <= step && self.map.line_of_sight(p, gp)) {
             self.st.pose.pos = gp;
             self.st.mode = Mode::OnPath { mtr: m, x: s };
@@ -667,7 +667,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                     mtr: m2,
                     a: (best.1 / len_a).clamp(0.0, 1.0),
                     b: (best.2 / len_b).clamp(0.0, 1.0),
-                    gap: libm::sqrtf(best.0),
+                    gap: fmath::sqrt(best.0),
                 };
                 self.st.n_neigh += 1;
             }
@@ -713,7 +713,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         let a = self.map.path_point(m, f - eps);
         let b = self.map.path_point(m, f + eps);
         let (tx, ty) = (b[0] - a[0], b[1] - a[1]);
-        let tl = libm::sqrtf(tx * tx + ty * ty);
+        let tl = fmath::sqrt(tx * tx + ty * ty);
         let tau = if tl > 0.0 {
             [tx / tl, ty / tl]
         } else {
@@ -1896,12 +1896,12 @@ fn mean_path_length(map: &MtrMap) -> f32 {
 }
 
 fn dist(a: [f32; 2], b: [f32; 2]) -> f32 {
-    libm::sqrtf(sq(a[0] - b[0]) + sq(a[1] - b[1]))
+    fmath::sqrt(sq(a[0] - b[0]) + sq(a[1] - b[1]))
 }
 
 fn move_toward(p: [f32; 2], q: [f32; 2], step: f32) -> [f32; 2] {
     let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
-    let d = libm::sqrtf(dx * dx + dy * dy);
+    let d = fmath::sqrt(dx * dx + dy * dy);
     if !(d > step) {
         return q;
     }
