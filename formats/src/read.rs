@@ -243,21 +243,12 @@ impl<'a> MtrFile<'a> {
         // the grid's coordinates, so that cell centres and point → cell
         // conversions are exact (found by fuzzing: a denormal cell size
         // with a huge origin made `cell_at(cell_center(c))` miss `c`).
-        {
-            let cs = f64::from(cell_size);
-            let ex = f64::from(origin[0]) + f64::from(width) * cs;
-            let ey = f64::from(origin[1]) + f64::from(height) * cs;
-            let reach = f64::from(origin[0].abs())
-                .max(f64::from(origin[1].abs()))
-                .max(ex.abs())
-                .max(ey.abs());
-            if !(cs >= MIN_CELL_SIZE && reach <= MAX_COORD && cs * GEOMETRY_RESOLUTION >= reach) {
-                return err(
-                    Check::HeaderValue,
-                    "header.cell_size (resolution vs grid extent)",
-                    56,
-                );
-            }
+        if !geometry_fits(width, height, cell_size, origin) {
+            return err(
+                Check::HeaderValue,
+                "header.cell_size (resolution vs grid extent)",
+                56,
+            );
         }
         let block_shift = h.block_shift.get();
         if block_shift > 8 {
@@ -1087,6 +1078,32 @@ pub const MAX_COORD: f64 = 18_446_744_073_709_551_616.0;
 /// The grid's extent (max |coordinate| of its corners) may be at most this
 /// many cell sizes: 2¹⁶.
 pub const GEOMETRY_RESOLUTION: f64 = 65536.0;
+
+/// The format's geometry rule (FORMAT.md, the header's *geometry rule*)
+/// for a grid of `width × height` cells of side `cell_size` whose outer
+/// corner is at `origin`, as the header stores them: the cell size at
+/// least [`MIN_CELL_SIZE`] and the grid's extent — the largest coordinate
+/// magnitude of its corners, in `f64` — at most [`MAX_COORD`] and at most
+/// [`GEOMETRY_RESOLUTION`] cell sizes, so cells stay far above `f32`
+/// resolution at the grid's coordinates. The reader applies it to every
+/// header; a compiler can apply it to a grid before building anything.
+pub fn geometry_fits(width: u32, height: u32, cell_size: f32, origin: [f32; 2]) -> bool {
+    let cs = f64::from(cell_size);
+    let reach = grid_reach(width, height, cell_size, origin);
+    cs >= MIN_CELL_SIZE && reach <= MAX_COORD && cs * GEOMETRY_RESOLUTION >= reach
+}
+
+/// The largest coordinate magnitude of the grid's corners (see
+/// [`geometry_fits`]). [Unit: world units]
+pub fn grid_reach(width: u32, height: u32, cell_size: f32, origin: [f32; 2]) -> f64 {
+    let cs = f64::from(cell_size);
+    let ex = f64::from(origin[0]) + f64::from(width) * cs;
+    let ey = f64::from(origin[1]) + f64::from(height) * cs;
+    f64::from(origin[0].abs())
+        .max(f64::from(origin[1].abs()))
+        .max(ex.abs())
+        .max(ey.abs())
+}
 
 /// Tolerance of the cumulative-length check, relative to
 /// `1 + |π| + max(|x|, |y|)` of the vertex: `2^-14`.

@@ -257,9 +257,11 @@ pub(crate) fn grow_margin(lo: &mut Point, hi: &mut Point, cs: f64) {
 /// core, see BENCHMARKS.md). [Unit: cells]
 pub const SUGGESTED_CELLS: u64 = 1 << 20;
 
-/// Largest coordinate magnitude a map may use: the `.mtr` file stores world
-/// coordinates as 32-bit floats. [Unit: world units]
-pub const MAX_COORD: f64 = f32::MAX as f64;
+/// Largest coordinate magnitude a map may use: the `.mtr` format's
+/// ([`mtr_format::read::MAX_COORD`], 2⁶⁴; its geometry rule also keeps the
+/// grid within 2¹⁶ cells of the origin, which [`crate::read`] checks once
+/// the grid is known). [Unit: world units]
+pub const MAX_COORD: f64 = mtr_format::read::MAX_COORD;
 
 /// Width and height of the grid over `lo..hi` at cell size `cs`, as floats
 /// (they may be huge or infinite).
@@ -269,14 +271,26 @@ fn frame_size(lo: Point, hi: Point, cs: f64) -> (f64, f64) {
     (w, h)
 }
 
+/// Whether the grid over `lo..hi` at cell size `cs` has at most `limit`
+/// cells and is one a `.mtr` file holds: at most
+/// [`mtr_format::layout::MAX_SIDE`] cells a side and within the format's
+/// geometry rule ([`mtr_format::read::geometry_fits`]).
 fn fits(lo: Point, hi: Point, cs: f64, limit: u64) -> bool {
     let (w, h) = frame_size(lo, hi, cs);
-    w * h <= limit as f64
+    let side = f64::from(mtr_format::layout::MAX_SIDE);
+    if !(w * h <= limit as f64 && w <= side && h <= side) {
+        return false;
+    }
+    let origin = [
+        ((lo[0] / cs).floor() * cs) as f32 + 0.0,
+        ((lo[1] / cs).floor() * cs) as f32 + 0.0,
+    ];
+    mtr_format::read::geometry_fits(w as u32, h as u32, cs as f32, origin)
 }
 
 /// `x` rounded up to three significant digits, as the nearest double to
 /// that decimal (so it prints as written).
-fn round_up_3(x: f64) -> f64 {
+pub(crate) fn round_up_3(x: f64) -> f64 {
     let e = x.log10().floor() as i32;
     let k = 2 - e;
     if k > 0 {
@@ -315,8 +329,15 @@ pub fn cell_size_hint(lo: Point, hi: Point) -> Option<Hint> {
         return None;
     }
     let limit = crate::read::MAX_CELLS;
-    // w·h ≥ area/cs² and each side ≥ side/cs: a lower bound to start from.
-    let start = (area / limit as f64).sqrt().max(side / limit as f64);
+    // w·h ≥ area/cs², each side ≥ side/cs, and the farthest corner is at
+    // most 2¹⁶ cells from the origin: a lower bound to start from.
+    let reach = [lo[0], lo[1], hi[0], hi[1]]
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let start = (area / limit as f64)
+        .sqrt()
+        .max(side / limit.min(u64::from(mtr_format::layout::MAX_SIDE)) as f64)
+        .max(reach / mtr_format::read::GEOMETRY_RESOLUTION);
     let mut smallest = round_up_3(start);
     for _ in 0..10_000 {
         if fits(lo, hi, smallest, limit) {
@@ -352,7 +373,7 @@ pub(crate) fn frame_of_box(
             name,
             what,
             format!(
-                "coordinate {v:e} is out of range: world coordinates must lie within ±3.4e38 (the .mtr file stores 32-bit floats)"
+                "coordinate {v:e} is out of range: world coordinates must lie within ±2^64 (±1.8e19), the .mtr format's limit"
             ),
         ));
     }
@@ -541,8 +562,9 @@ mod tests {
     use super::*;
 
     /// The hint's smallest cell size fits and 1% less does not (counted
-    /// directly); the suggested one is round and keeps the grid at or under
-    /// SUGGESTED_CELLS; the grid it reports is the grid at that size.
+    /// directly: the cells, the sides, the farthest corner in cells from
+    /// the origin); the suggested one is round and keeps the grid at or
+    /// under SUGGESTED_CELLS; the grid it reports is the grid at that size.
     #[test]
     fn cell_size_hint_is_tight_and_round() {
         let boxes = [
@@ -550,6 +572,10 @@ mod tests {
             ([-3.5, 7.25], [20_000.0, 123.0]),
             ([0.0, 0.0], [1e9, 2e9]),
             ([0.5, 0.5], [8192.5, 8193.0]),
+            // Far from the origin, and a long strip: the corner and the
+            // side decide, not the cell count.
+            ([500_000.0, 5_000_000.0], [5_000_000.0, 5_000_500.0]),
+            ([0.0, 0.0], [1e12, 1e9]),
         ];
         for (lo, hi) in boxes {
             let Some(Hint::CellSize(a)) = cell_size_hint(lo, hi) else {
@@ -565,13 +591,21 @@ mod tests {
                 let h = ((hi[1] / cs).ceil() - (lo[1] / cs).floor()).max(1.0);
                 (w, h)
             };
-            let (w, h) = cells(smallest);
-            assert!(w * h <= crate::read::MAX_CELLS as f64, "{smallest} fits");
-            let (w, h) = cells(smallest * 0.99);
-            assert!(
-                w * h > crate::read::MAX_CELLS as f64,
-                "{smallest} is the smallest"
-            );
+            // A .mtr file holds it: cells, sides, and every corner within
+            // 65536 cells of the coordinate origin.
+            let holds = |cs: f64| {
+                let (w, h) = cells(cs);
+                let (x0, y0) = ((lo[0] / cs).floor() * cs, (lo[1] / cs).floor() * cs);
+                let reach = [x0, y0, x0 + w * cs, y0 + h * cs]
+                    .iter()
+                    .fold(0.0f64, |m, v| m.max(v.abs()));
+                w * h <= crate::read::MAX_CELLS as f64
+                    && w <= 65536.0
+                    && h <= 65536.0
+                    && reach <= 65536.0 * cs
+            };
+            assert!(holds(smallest), "{smallest} fits");
+            assert!(!holds(smallest * 0.99), "{smallest} is the smallest");
             assert!(suggested >= smallest);
             let (w, h) = cells(suggested);
             assert!(w * h <= SUGGESTED_CELLS as f64);

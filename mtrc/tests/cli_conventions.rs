@@ -275,3 +275,123 @@ fn every_subcommand_help_has_examples() {
     let (_, out, _) = mtrc_in(&d, &["compile", "--help"]);
     assert!(String::from_utf8(out).unwrap().contains(".mesh"));
 }
+
+/// A map whose grid the `.mtr` format cannot hold — projected coordinates
+/// far from the origin, a cell size below the format's smallest, a grid
+/// side above 65536 cells — is refused before it is compiled, with exit 2
+/// and a message that names the limit, by every command that compiles a
+/// map (regression: `replay` and `experiment` panicked, `compile` exited 1
+/// after compiling the whole map).
+#[test]
+fn a_grid_the_format_cannot_hold_is_refused_before_compiling() {
+    let d = scratch("geom");
+    // A 60 × 60 unit square with one obstacle, at UTM-like coordinates.
+    let (x, y) = (500_000, 5_000_000);
+    let ring = |a: i64, b: i64, c: i64, e: i64| {
+        format!("[[[{a},{b}],[{c},{b}],[{c},{e}],[{a},{e}],[{a},{b}]]]")
+    };
+    std::fs::write(
+        d.join("utm.geojson"),
+        format!(
+            r#"{{"type":"FeatureCollection","features":[
+{{"type":"Feature","properties":{{"role":"boundary"}},"geometry":{{"type":"Polygon","coordinates":{}}}}},
+{{"type":"Feature","properties":{{}},"geometry":{{"type":"Polygon","coordinates":{}}}}}]}}"#,
+            ring(x, y, x + 60, y + 60),
+            ring(x + 20, y + 20, x + 40, y + 40)
+        ),
+    )
+    .unwrap();
+    let mut wide = String::from("type octile\nheight 3\nwidth 65537\nmap\n");
+    for _ in 0..3 {
+        wide.push_str(&".".repeat(65_537));
+        wide.push('\n');
+    }
+    std::fs::write(d.join("wide.map"), wide).unwrap();
+    let small = "type octile\nheight 4\nwidth 6\nmap\n......\n..@@..\n..@@..\n......\n";
+    std::fs::write(d.join("small.map"), small).unwrap();
+    let far = "more than 65536 cells";
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["compile", "utm.geojson", "-o", "out.mtr"], far),
+        (
+            vec!["replay", "utm.geojson", "--steps", "5", "-o", "out.svg"],
+            far,
+        ),
+        (
+            vec![
+                "experiment",
+                "fig6",
+                "--map",
+                "utm.geojson",
+                "--quick",
+                "--out",
+                "exp",
+            ],
+            far,
+        ),
+        (
+            vec![
+                "compile",
+                "small.map",
+                "--cell-size",
+                "1e-30",
+                "-o",
+                "out.mtr",
+            ],
+            "a .mtr file keeps cells exact",
+        ),
+        (
+            vec!["compile", "wide.map", "-o", "out.mtr"],
+            "at most 65536 cells a side",
+        ),
+    ];
+    for (args, says) in &cases {
+        let (code, _, err) = mtrc_in(&d, args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: ") && err.contains(says) && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+    for out in ["out.mtr", "out.svg", "exp"] {
+        assert!(!d.join(out).exists(), "{out} was written");
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// An output that is a symbolic link writes the file it names and keeps
+/// the link; a named pipe is written to, not replaced by a file
+/// (regression: `-o /dev/null` as root replaced the device with a file).
+#[test]
+fn an_output_link_is_followed_and_a_pipe_is_written_to() {
+    let d = scratch("special");
+    copy_map(&d, "rss.geojson");
+    std::fs::create_dir_all(d.join("real")).unwrap();
+    std::os::unix::fs::symlink("real/rss.mtr", d.join("link.mtr")).unwrap();
+    let (code, _, err) = mtrc_in(&d, &["compile", "rss.geojson", "-o", "link.mtr", "-q"]);
+    assert_eq!(code, 0, "{err}");
+    let link = std::fs::symlink_metadata(d.join("link.mtr")).unwrap();
+    assert!(link.file_type().is_symlink(), "the link was replaced");
+    let (_, direct, _) = mtrc_in(&d, &["compile", "rss.geojson", "-o", "-", "-q"]);
+    assert_eq!(std::fs::read(d.join("real/rss.mtr")).unwrap(), direct);
+    let fifo = d.join("pipe");
+    let made = Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .expect("mkfifo runs");
+    assert!(made.success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read(fifo).unwrap())
+    };
+    let (code, _, err) = mtrc_in(&d, &["compile", "rss.geojson", "-o", "pipe", "-q"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(reader.join().unwrap(), direct);
+    use std::os::unix::fs::FileTypeExt;
+    assert!(
+        std::fs::symlink_metadata(&fifo)
+            .unwrap()
+            .file_type()
+            .is_fifo()
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}

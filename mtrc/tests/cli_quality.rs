@@ -263,8 +263,19 @@ fn overflowing_coordinates_get_a_plain_message() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("out of range"), "{err}");
     assert!(!err.contains("18446744073709551615"), "{err}");
-    // Finite but absurd: said in world units, with a cell size that fits.
-    std::fs::write(d.join("wide.geojson"), square_geojson(1e30, 1.0, None)).unwrap();
+    // Finite but beyond what a .mtr file holds (2^64): out of range too
+    // (regression: the message suggested a cell size, which then failed
+    // the format's geometry rule).
+    std::fs::write(d.join("far.geojson"), square_geojson(1e30, 1.0, None)).unwrap();
+    let (code, _, err) = mtrc_in(&d, &["compile", "far.geojson", "-o", "h.mtr"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("out of range") && err.contains("2^64"),
+        "{err}"
+    );
+    // A long strip, too large at cell size 1: said in world units, with a
+    // cell size that does fit — the one suggested compiles.
+    std::fs::write(d.join("wide.geojson"), square_geojson(1e12, 1e9, None)).unwrap();
     let (code, _, err) = mtrc_in(&d, &["compile", "wide.geojson", "-o", "h.mtr"]);
     assert_eq!(code, 2, "{err}");
     assert!(!err.contains("18446744073709551615"), "{err}");
@@ -272,6 +283,24 @@ fn overflowing_coordinates_get_a_plain_message() {
         err.contains("world units") && err.contains("try --cell-size"),
         "{err}"
     );
+    let suggested = err
+        .split("try --cell-size ")
+        .nth(1)
+        .and_then(|t| t.split_whitespace().next())
+        .expect("a suggested cell size");
+    let (code, _, err) = mtrc_in(
+        &d,
+        &[
+            "compile",
+            "wide.geojson",
+            "-o",
+            "h.mtr",
+            "--cell-size",
+            suggested,
+            "-q",
+        ],
+    );
+    assert_eq!(code, 0, "--cell-size {suggested}: {err}");
 }
 
 #[test]

@@ -61,7 +61,8 @@ pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
             .map_err(super::bad_input)?;
         let compiled = mtrc::compile::compile(&map, &mtrc::model::CompileParams::default())
             .with_context(|| format!("{}: cannot compile", src.display()))?;
-        let bytes = mtrc::mtrfile::to_bytes(&compiled);
+        let bytes = mtrc::mtrfile::try_to_bytes(&compiled)
+            .with_context(|| format!("{}: cannot encode the compiled map", src.display()))?;
         let dst = out.join("maps").join(format!("{stem}.mtr"));
         super::write_output(&dst, &bytes)?;
         println!(

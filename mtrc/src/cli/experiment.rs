@@ -269,7 +269,8 @@ pub fn load_scene(path: &Path, compile: &super::CompileArgs, ui: Ui) -> anyhow::
             t0.elapsed().as_secs_f64(),
             compiled.mtrs.len()
         ));
-        mtrc::mtrfile::to_bytes(&compiled)
+        mtrc::mtrfile::try_to_bytes(&compiled)
+            .with_context(|| format!("{}: cannot encode the compiled map", path.display()))?
     };
     MtrScene::new(name, bytes).map_err(|e| super::bad_input(anyhow::anyhow!(e)))
 }

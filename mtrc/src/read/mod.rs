@@ -313,6 +313,7 @@ pub fn read_map_bytes(
             (grid, None)
         }
     };
+    check_encodable(name, &grid)?;
     let stem = Path::new(name)
         .file_stem()
         .and_then(|s| s.to_str())
@@ -324,6 +325,52 @@ pub fn read_map_bytes(
         polygons,
         source_hash: hash,
     })
+}
+
+/// Refuses a grid the `.mtr` format cannot hold, before anything is
+/// compiled: a side above [`mtr_format::layout::MAX_SIDE`] cells, or
+/// coordinates the format's geometry rule excludes
+/// ([`mtr_format::read::geometry_fits`] on the header's `f32` values: the
+/// grid within 2¹⁶ cells of the coordinate origin, and within 2⁶⁴ world
+/// units). The message says what would fit.
+pub(crate) fn check_encodable(name: &str, grid: &crate::map::Grid) -> Result<(), ReadError> {
+    use crate::error::number;
+    use mtr_format::layout::MAX_SIDE;
+    use mtr_format::read::{GEOMETRY_RESOLUTION, MAX_COORD, geometry_fits, grid_reach};
+    let (w, h) = (grid.width, grid.height);
+    if w > MAX_SIDE || h > MAX_SIDE {
+        return Err(ReadError::inn(
+            name,
+            "grid",
+            format!(
+                "a {w}x{h}-cell grid is wider than a .mtr file holds: at most {MAX_SIDE} cells a side (split the map, or use a larger --cell-size where the format has one)"
+            ),
+        ));
+    }
+    // As the header stores them (see `mtr_format::write`).
+    let cs = grid.cell_size as f32;
+    let origin = [(grid.origin[0] as f32) + 0.0, (grid.origin[1] as f32) + 0.0];
+    if geometry_fits(w, h, cs, origin) {
+        return Ok(());
+    }
+    let reach = grid_reach(w, h, cs, origin);
+    let msg = if reach.is_nan() || reach > MAX_COORD {
+        format!(
+            "coordinates reach {} world units, beyond the {} a .mtr file holds; scale the map down",
+            number(reach),
+            number(MAX_COORD)
+        )
+    } else {
+        format!(
+            "the grid's corners reach {} world units from the coordinate origin, more than {} cells of {} (a .mtr file keeps cells exact in f32 only within {} cells of the origin); move the map next to the origin (subtract its lower-left corner from every coordinate) or use a cell size of at least {}",
+            number(reach),
+            GEOMETRY_RESOLUTION,
+            number(f64::from(cs)),
+            GEOMETRY_RESOLUTION,
+            number(crate::raster::round_up_3(reach / GEOMETRY_RESOLUTION))
+        )
+    };
+    Err(ReadError::inn(name, "grid", msg))
 }
 
 fn with_raster(
