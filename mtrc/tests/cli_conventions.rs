@@ -127,6 +127,30 @@ fn input_problems_exit_2() {
     );
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("too few"), "{err}");
+    // More steps than a run keeps records for: a usage error up front
+    // (regression: 4·10⁹ steps asked for 32 GB and aborted).
+    for cmd in [
+        vec!["replay", "rss.mtr", "--steps", "4000000000", "-o", "r.svg"],
+        vec!["replay", "rss.mtr", "--steps", "0", "-o", "r.svg"],
+        vec![
+            "experiment",
+            "fig6",
+            "--map",
+            "rss.mtr",
+            "--steps",
+            "1000001",
+            "--out",
+            "e",
+        ],
+        vec!["demo", "--steps", "2000000", "--out", "dm"],
+    ] {
+        let (code, _, err) = mtrc_in(&d, &cmd);
+        assert_eq!(code, 2, "{cmd:?}: {err}");
+        assert!(err.contains("from 1 to 1000000"), "{cmd:?}: {err}");
+    }
+    for out in ["r.svg", "e", "dm"] {
+        assert!(!d.join(out).exists(), "{out} was written");
+    }
     // `--out` naming an existing file: refused before anything runs.
     std::fs::write(d.join("afile"), b"x").unwrap();
     let (code, _, err) = mtrc_in(

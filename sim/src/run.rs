@@ -130,15 +130,19 @@ where
     let n = flock.targets.len() as u32;
     let mut visible_total = 0u64;
     let mut distance = 0f64;
-    let mut plan_ns = Vec::with_capacity(cfg.steps as usize);
-    let mut seen_counts = Vec::with_capacity(cfg.steps as usize);
+    // Room for the run's per-step records up front, as far as that is
+    // modest; a longer run grows them as it goes (a huge `steps` must not
+    // ask for gigabytes before the first step).
+    let room = cfg.steps.min(1 << 16) as usize;
+    let mut plan_ns = Vec::with_capacity(room);
+    let mut seen_counts = Vec::with_capacity(room);
     let mut violations = 0u32;
     let mut seen: Vec<Seen> = Vec::with_capacity(n as usize);
     let mut truth: Vec<V2> = Vec::with_capacity(n as usize);
     // Targets in view after each step's move, and the camera's positions
     // (the start, then one per step), for the loss metrics.
-    let mut in_view = Vec::with_capacity(cfg.steps as usize);
-    let mut positions = Vec::with_capacity(cfg.steps as usize + 1);
+    let mut in_view = Vec::with_capacity(room);
+    let mut positions = Vec::with_capacity(room + 1);
     positions.push(pose.pos);
     let view = cfg.camera.view;
     for step in 1..=cfg.steps {

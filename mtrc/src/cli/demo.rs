@@ -19,8 +19,8 @@ pub struct Args {
     /// Output folder.
     #[arg(long, short, default_value = "demo-out")]
     pub out: PathBuf,
-    /// Steps per run of the short experiment.
-    #[arg(long, default_value_t = DEMO_STEPS)]
+    /// Steps per run of the short experiment (at most 1,000,000).
+    #[arg(long, default_value_t = DEMO_STEPS, value_parser = super::parse_steps)]
     pub steps: u32,
     /// Runs per data point of the short experiment.
     #[arg(long, default_value_t = DEMO_RUNS)]

@@ -47,8 +47,8 @@ pub struct Args {
     /// Runs per data point (default 32; 2 with --quick).
     #[arg(long)]
     pub runs: Option<u32>,
-    /// Steps per run (default 10000; 150 with --quick).
-    #[arg(long)]
+    /// Steps per run (default 10000; 150 with --quick; at most 1,000,000).
+    #[arg(long, value_parser = super::parse_steps)]
     pub steps: Option<u32>,
     /// Experiment seed.
     #[arg(long, default_value_t = 1)]

@@ -179,6 +179,22 @@ fn parse_cell_size(s: &str) -> Result<CellSizeArg, String> {
     }
 }
 
+/// Upper bound of `--steps` (`replay`, `experiment`): a run keeps a few
+/// dozen bytes a step (timings, counts, camera positions), so this is at
+/// most some tens of MB, and a million steps of 0.1 s is more than a day
+/// of simulated time (the paper's runs are 10,000 steps).
+pub const MAX_STEPS: u32 = 1_000_000;
+
+/// Parses `--steps`: a whole number from 1 to [`MAX_STEPS`].
+pub fn parse_steps(s: &str) -> Result<u32, String> {
+    match s.parse::<u32>() {
+        Ok(n) if (1..=MAX_STEPS).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a whole number of steps from 1 to {MAX_STEPS}"
+        )),
+    }
+}
+
 /// Upper bound of `--threads`: more workers than this only cost start-up time.
 pub const MAX_THREADS: usize = 512;
 

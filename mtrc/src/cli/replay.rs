@@ -29,8 +29,8 @@ pub struct Args {
     /// Camera: reactive, io-25, io-50, var, mtr, mtr-noghost, mtr-nosearch, upper or oracle.
     #[arg(long, default_value = "mtr")]
     pub camera: String,
-    /// Steps to simulate.
-    #[arg(long, default_value_t = 1200)]
+    /// Steps to simulate (1 to 1,000,000).
+    #[arg(long, default_value_t = 1200, value_parser = super::parse_steps)]
     pub steps: u32,
     /// Seed (same seed, same flock, whatever the camera).
     #[arg(long, default_value_t = 1)]
@@ -118,7 +118,7 @@ pub fn replay(
     let nframes = frames.unwrap_or(if png { 12 } else { 120 }).clamp(1, steps);
     let every = (steps / nframes).max(1);
     let mut recorded: Vec<Frame> = Vec::new();
-    let mut timeline: Vec<u32> = Vec::with_capacity(steps as usize);
+    let mut timeline: Vec<u32> = Vec::with_capacity(steps.min(1 << 16) as usize);
     let mut rec = |f: &Frame| {
         timeline.push(f.visible.iter().filter(|v| **v).count() as u32);
         if f.step.is_multiple_of(every) && recorded.len() < nframes as usize {
