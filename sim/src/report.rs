@@ -509,7 +509,13 @@ fn lines(title: &str, rows: &[Row], sweep: Sweep) -> String {
 }
 
 /// Parses a CSV written by [`csv`] (or by an older version with fewer
-/// trailing columns, which read as NaN / 0).
+/// trailing columns, which read as NaN / 0). Every line has the header's
+/// number of fields; the keys and the measured values must be what a run
+/// can give — a non-empty environment and camera, whole `targets`, `runs`
+/// and `steps` of at least 1, a positive `speed_ratio`, `visibility_mean`
+/// in `0..=1`, a non-negative `visibility_std` and `plan_us_median` — and
+/// the other columns, where not empty, a non-negative number (a fraction
+/// at most 1); at least one data line.
 pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().ok_or("empty CSV")?.split(',').collect();
@@ -534,45 +540,93 @@ pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
         if line.trim().is_empty() {
             continue;
         }
+        let at = i + 2;
         let f: Vec<&str> = line.split(',').collect();
+        if f.len() != header.len() {
+            return Err(format!(
+                "line {at}: expected {} fields as the header has, found {}",
+                header.len(),
+                f.len()
+            ));
+        }
         let get = |name: &str| col(name).and_then(|c| f.get(c).copied());
+        let bad = |name: &str, what: &str, v: &str| {
+            format!("line {at}: column `{name}`: expected {what}, got `{v}`")
+        };
+        // Empty or absent: NaN (a column an older version did not write).
         let num = |name: &str| -> Result<f64, String> {
             match get(name) {
                 None => Ok(f64::NAN),
                 Some(v) if v.trim().is_empty() => Ok(f64::NAN),
-                Some(v) => v.trim().parse::<f64>().map_err(|_| {
-                    format!(
-                        "line {}: column `{name}`: expected a number, got `{v}`",
-                        i + 2
-                    )
-                }),
+                Some(v) => v
+                    .trim()
+                    .parse::<f64>()
+                    .map_err(|_| bad(name, "a number", v)),
             }
         };
+        // Where given, at least 0 (and at most `max`).
+        let measure = |name: &str, max: f64| -> Result<f64, String> {
+            let v = num(name)?;
+            if v.is_nan() || (0.0..=max).contains(&v) {
+                Ok(v)
+            } else {
+                Err(bad(
+                    name,
+                    &format!("a number from 0 to {max}"),
+                    get(name).unwrap_or(""),
+                ))
+            }
+        };
+        let required = |name: &str, what: &str, ok: &dyn Fn(f64) -> bool| -> Result<f64, String> {
+            let v = num(name)?;
+            if ok(v) {
+                Ok(v)
+            } else {
+                Err(bad(name, what, get(name).unwrap_or("")))
+            }
+        };
+        let whole = |name: &str| -> Result<u32, String> {
+            let ok = |v: f64| v >= 1.0 && v <= f64::from(u32::MAX) && v.fract() == 0.0;
+            required(name, "a whole number of at least 1", &ok).map(|v| v as u32)
+        };
+        let key = |name: &str| -> Result<String, String> {
+            match get(name).map(str::trim) {
+                Some(v) if !v.is_empty() => Ok(v.to_string()),
+                _ => Err(format!("line {at}: column `{name}` is empty")),
+            }
+        };
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        let share = |v: f64| (0.0..=1.0).contains(&v);
+        let non_negative = |v: f64| v.is_finite() && v >= 0.0;
         rows.push(Row {
-            env: get("env").unwrap_or_default().to_string(),
-            camera: get("camera").unwrap_or_default().to_string(),
-            targets: num("targets")? as u32,
-            speed_ratio: num("speed_ratio")? as f32,
-            runs: num("runs")? as u32,
-            steps: num("steps")? as u32,
-            visibility_mean: num("visibility_mean")?,
-            visibility_std: num("visibility_std")?,
-            plan_us_median: num("plan_us_median")?,
-            plan_us_p99: num("plan_us_p99")?,
-            distance_per_step: num("distance_per_step")?,
-            violations: num("violations").map(|v| if v.is_finite() { v as u64 } else { 0 })?,
-            goals_per_run: num("goals_per_run")?,
-            plan_us_median_seen: num("plan_us_median_seen")?,
-            seen_step_fraction: num("seen_step_fraction")?,
-            blind_step_fraction: num("blind_step_fraction")?,
-            longest_blind_steps: num("longest_blind_steps")?,
-            reacquire_steps_median: num("reacquire_steps_median")?,
+            env: key("env")?,
+            camera: key("camera")?,
+            targets: whole("targets")?,
+            speed_ratio: required("speed_ratio", "a positive number", &positive)? as f32,
+            runs: whole("runs")?,
+            steps: whole("steps")?,
+            visibility_mean: required("visibility_mean", "a number from 0 to 1", &share)?,
+            visibility_std: required("visibility_std", "a number of at least 0", &non_negative)?,
+            plan_us_median: required("plan_us_median", "a number of at least 0", &non_negative)?,
+            plan_us_p99: measure("plan_us_p99", f64::MAX)?,
+            distance_per_step: measure("distance_per_step", f64::MAX)?,
+            violations: measure("violations", f64::MAX)
+                .map(|v| if v.is_finite() { v as u64 } else { 0 })?,
+            goals_per_run: measure("goals_per_run", f64::MAX)?,
+            plan_us_median_seen: measure("plan_us_median_seen", f64::MAX)?,
+            seen_step_fraction: measure("seen_step_fraction", 1.0)?,
+            blind_step_fraction: measure("blind_step_fraction", 1.0)?,
+            longest_blind_steps: measure("longest_blind_steps", f64::MAX)?,
+            reacquire_steps_median: measure("reacquire_steps_median", f64::MAX)?,
             runs_lost: {
-                let v = num("runs_lost")?;
+                let v = measure("runs_lost", f64::MAX)?;
                 v.is_finite().then_some(v as u32)
             },
-            camera_accel_p95: num("camera_accel_p95")?,
+            camera_accel_p95: measure("camera_accel_p95", f64::MAX)?,
         });
+    }
+    if rows.is_empty() {
+        return Err("no data lines after the header".into());
     }
     Ok(rows)
 }

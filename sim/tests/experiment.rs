@@ -126,6 +126,60 @@ fn csv_round_trips_and_combined_rows_sort_in_paper_order() {
     );
 }
 
+/// A CSV that a run cannot have written is refused with the line and the
+/// column, whatever is wrong in it (regression: a line cut short read as
+/// "0 runs × 0 steps" and NaN, a visibility of −1 was shown, a header
+/// alone gave an empty table). Each case changes one field of a real
+/// run's CSV; the CSV itself parses.
+#[test]
+fn a_csv_no_run_could_write_is_refused() {
+    let s = scene("room");
+    let scenes: [&dyn Scene; 1] = [&s];
+    let rows = run_experiment(&scenes, &spec(1), &|_, _| {}).unwrap();
+    let text = mtr_sim::report::csv(&rows);
+    assert!(mtr_sim::report::parse_csv(&text).is_ok());
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let first = lines.next().unwrap();
+    let cols: Vec<&str> = header.split(',').collect();
+    let with = |name: &str, v: &str| {
+        let c = cols.iter().position(|h| *h == name).unwrap();
+        let mut f: Vec<String> = first.split(',').map(str::to_string).collect();
+        f[c] = v.to_string();
+        format!("{header}\n{}\n", f.join(","))
+    };
+    let short: Vec<&str> = first.split(',').take(3).collect();
+    let cases: Vec<(String, &str)> = vec![
+        (format!("{header}\n"), "no data lines"),
+        (
+            format!("{header}\n{}\n", short.join(",")),
+            "line 2: expected",
+        ),
+        (format!("{header}\n{first},1\n"), "line 2: expected"),
+        (with("visibility_mean", "-1"), "visibility_mean"),
+        (with("visibility_mean", "1.5"), "visibility_mean"),
+        (with("visibility_mean", "NaN"), "visibility_mean"),
+        (with("visibility_std", "-0.1"), "visibility_std"),
+        (with("speed_ratio", "NaN"), "speed_ratio"),
+        (with("speed_ratio", "0"), "speed_ratio"),
+        (with("runs", "0"), "runs"),
+        (with("steps", "2.5"), "steps"),
+        (with("targets", ""), "targets"),
+        (with("env", ""), "env"),
+        (with("camera", " "), "camera"),
+        (with("plan_us_median", "-3"), "plan_us_median"),
+        (with("seen_step_fraction", "1.2"), "seen_step_fraction"),
+        (with("distance_per_step", "-1"), "distance_per_step"),
+        (with("runs_lost", "x"), "runs_lost"),
+    ];
+    for (csv, says) in &cases {
+        let e = mtr_sim::report::parse_csv(csv).expect_err(says);
+        assert!(e.contains(says), "{says}: {e}");
+    }
+    // An optional column left empty (as an older version wrote) is not an error.
+    assert!(mtr_sim::report::parse_csv(&with("camera_accel_p95", "")).is_ok());
+}
+
 /// `mtrc experiment --combine` builds its tables from CSV files. With four
 /// decimals in the CSV, a mean of 0.21753 was written 0.2175 and shown
 /// 0.217 in the combined table but 0.218 in the direct one (seen in the
