@@ -419,3 +419,61 @@ fn an_output_link_is_followed_and_a_pipe_is_written_to() {
     );
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// Options outside what they can mean are usage errors, a bad map given to
+/// `bench` is an error before its table starts, and `--quiet` silences the
+/// list of files `experiment` wrote (regressions: `bench --repeat 0` ran
+/// "median of 0 compiles", `replay --frames 0` drew one frame, `bench`
+/// printed its table header and then failed).
+#[test]
+fn options_out_of_range_and_quiet_mean_what_they_say() {
+    let d = scratch("ranges");
+    copy_map(&d, "rss.geojson");
+    std::fs::write(d.join("bad.geojson"), b"{").unwrap();
+    for cmd in [
+        vec!["bench", "rss.geojson", "--repeat", "0"],
+        vec!["replay", "rss.geojson", "--frames", "0", "-o", "r.svg"],
+    ] {
+        let (code, out, err) = mtrc_in(&d, &cmd);
+        assert_eq!(code, 2, "{cmd:?}: {err}");
+        assert!(
+            out.is_empty() && err.starts_with("error: "),
+            "{cmd:?}: {err}"
+        );
+    }
+    let (code, out, err) = mtrc_in(
+        &d,
+        &["bench", "rss.geojson", "bad.geojson", "--repeat", "1"],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty(), "{}", String::from_utf8_lossy(&out));
+    assert!(err.contains("bad.geojson"), "{err}");
+    let exp = [
+        "experiment",
+        "fig6",
+        "--map",
+        "rss.geojson",
+        "--cameras",
+        "mtr",
+        "--runs",
+        "1",
+        "--steps",
+        "5",
+        "--out",
+        "e",
+    ];
+    let (code, loud, err) = mtrc_in(&d, &exp);
+    assert_eq!(code, 0, "{err}");
+    assert!(String::from_utf8_lossy(&loud).contains("fig6.csv"));
+    let mut quiet = vec!["-q"];
+    quiet.extend(exp);
+    let (code, out, err) = mtrc_in(&d, &quiet);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.is_empty() && err.is_empty(),
+        "{}{err}",
+        String::from_utf8_lossy(&out)
+    );
+    assert!(!d.join("r.svg").exists());
+    std::fs::remove_dir_all(&d).unwrap();
+}

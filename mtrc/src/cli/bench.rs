@@ -25,9 +25,9 @@ pub struct Args {
     /// Worker threads for the timed compiles, 1-512.
     #[arg(long, default_value_t = 2, value_parser = super::parse_threads)]
     pub threads: usize,
-    /// Compiles per map; medians are reported.
-    #[arg(long, default_value_t = 3)]
-    pub repeat: usize,
+    /// Compiles per map (1-1000); medians are reported.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u16).range(1..=1000))]
+    pub repeat: u16,
     /// Also time 1 thread and report the speed-up.
     #[arg(long)]
     pub speedup: bool,
@@ -101,6 +101,16 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
         lambda: args.compile.lambda,
         threads: Some(t),
     };
+    // Every map read before the table starts, so a bad one is an error
+    // with nothing printed (`--scale` uses the first).
+    let maps: Vec<Map> = if args.scale {
+        vec![load(&paths[0])?]
+    } else {
+        paths
+            .iter()
+            .map(|p| load(p))
+            .collect::<anyhow::Result<_>>()?
+    };
     println!(
         "median of {} compile(s) per map; seconds; {} thread(s){}",
         args.repeat,
@@ -117,15 +127,14 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
     );
     println!("|---|---|---|---|---|---|---|---|---|");
     if !args.scale {
-        for p in &paths {
-            let map = load(p)?;
+        for (p, map) in paths.iter().zip(maps) {
             ui.note(format!("timing {}", p.display()));
-            let r = bench_map(&map, &params(args.threads), args.repeat)
+            let r = bench_map(&map, &params(args.threads), usize::from(args.repeat))
                 .map_err(bad_input)
                 .with_context(|| format!("{}: cannot compile", p.display()))?;
             let mut extra = String::new();
             if args.speedup && args.threads != 1 {
-                let r1 = bench_map(&map, &params(1), args.repeat)?;
+                let r1 = bench_map(&map, &params(1), usize::from(args.repeat))?;
                 extra = format!(
                     " ; 1 thread {:.3} s (cpu {}), speed-up {:.2}×",
                     r1.total,
@@ -137,7 +146,9 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
         }
         return Ok(());
     }
-    let base = load(&paths[0])?;
+    let Some(base) = maps.into_iter().next() else {
+        return Ok(());
+    };
     let mut pts = Vec::new();
     let mut cpu_pts = Vec::new();
     for side in [128u32, 256, 512, 1024] {
@@ -145,7 +156,7 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
         m.grid = scale_grid(&base.grid, side, side);
         m.polygons = None;
         m.name = format!("{}@{side}", base.name);
-        let r = bench_map(&m, &params(args.threads), args.repeat)?;
+        let r = bench_map(&m, &params(args.threads), usize::from(args.repeat))?;
         println!("{}", row(&r, ""));
         pts.push((r.free_cells as f64, r.total));
         cpu_pts.push((r.free_cells as f64, r.cpu.unwrap_or(0.0)));

@@ -441,9 +441,8 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
         speed_ratios: args.speed_ratios.clone(),
     };
     if !args.combine.is_empty() {
-        for f in combine(&args.name, &args.combine, &select, &args.out)? {
-            println!("{}", f.display());
-        }
+        let files = combine(&args.name, &args.combine, &select, &args.out)?;
+        list_outputs(&files, ui);
         return Ok(());
     }
     let maps = if args.maps.is_empty() {
@@ -465,8 +464,15 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
         &args.compile,
         ui,
     )?;
-    for f in files {
-        println!("{}", f.display());
-    }
+    list_outputs(&files, ui);
     Ok(())
+}
+
+/// The files written, one a line on standard output (not with `--quiet`).
+fn list_outputs(files: &[PathBuf], ui: Ui) {
+    if !ui.quiet {
+        for f in files {
+            println!("{}", f.display());
+        }
+    }
 }

@@ -41,8 +41,9 @@ pub struct Args {
     /// Target max speed / camera max speed.
     #[arg(long, default_value_t = 0.5)]
     pub speed_ratio: f32,
-    /// Frames to draw (default 120 for SVG, 12 for PNG), evenly spaced over the run.
-    #[arg(long)]
+    /// Frames to draw (default 120 for SVG, 12 for PNG; at least 1, at
+    /// most the steps), evenly spaced over the run.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub frames: Option<u32>,
     /// View and camera-speed settings.
     #[command(flatten)]
