@@ -119,6 +119,15 @@ impl fmt::Display for Hint {
     }
 }
 
+/// `n` and `word`, plural past one ("1 MTR", "3 MTRs"), for messages.
+pub fn count(n: usize, word: &str) -> String {
+    if n == 1 {
+        format!("1 {word}")
+    } else {
+        format!("{n} {word}s")
+    }
+}
+
 /// `v` as written in a message: plain decimals, or `1.5e22` style for very
 /// large or small magnitudes (both read back as the same `f64`).
 pub fn number(v: f64) -> String {

@@ -122,3 +122,47 @@ fn reading_is_deterministic_and_hash_tracks_options() {
     assert_ne!(a.source_hash, c.source_hash);
     assert_eq!((c.grid.width, c.grid.height), (200, 200));
 }
+
+/// A text map saved with a UTF-8 byte-order mark (as some editors do)
+/// reads as the same map without it, in every text format among the maps
+/// in `maps/` and `maps/external/`
+/// (regression: a `.map` with a mark was refused, a `.json` was taken for
+/// the wrong format).
+#[test]
+fn a_byte_order_mark_is_skipped() {
+    let dir = std::env::temp_dir().join(format!("mtr-bom-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut checked = std::collections::BTreeSet::new();
+    let files = std::fs::read_dir(maps_dir())
+        .unwrap()
+        .chain(std::fs::read_dir(maps_dir().join("external")).unwrap());
+    for e in files {
+        let p = e.unwrap().path();
+        let ext = p.extension().and_then(|x| x.to_str()).unwrap_or("");
+        if !["map", "geojson", "json", "poly", "obj", "mesh"].contains(&ext) {
+            continue;
+        }
+        let plain = read_map(&p, &ReadOptions::default()).unwrap();
+        let mut bytes = b"\xEF\xBB\xBF".to_vec();
+        bytes.extend(std::fs::read(&p).unwrap());
+        let q = dir.join(p.file_name().unwrap());
+        std::fs::write(&q, bytes).unwrap();
+        let marked = read_map(&q, &ReadOptions::default())
+            .unwrap_or_else(|e| panic!("{} with a mark: {e}", p.display()));
+        assert_eq!(marked.grid.blocked, plain.grid.blocked, "{}", p.display());
+        assert_eq!(
+            (marked.grid.width, marked.grid.height, marked.source_hash),
+            (plain.grid.width, plain.grid.height, plain.source_hash),
+            "{}",
+            p.display()
+        );
+        checked.insert(ext.to_string());
+    }
+    // GeoJSON, Moving AI, earcut JSON, Polyanya .poly and OBJ at least.
+    assert!(
+        checked.len() >= 5,
+        "only {checked:?} among the bundled maps"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

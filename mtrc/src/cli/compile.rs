@@ -24,8 +24,8 @@ Examples:
 A result below --min-coverage, or with no MTR at all, is an error (exit 2)
 and nothing is written; doubtful results print `warning:` lines on stderr.")]
 pub struct Args {
-    /// The map file (Moving AI .map, PNG/PNM bitmap, GeoJSON, .poly, .json,
-    /// .obj, .mesh).
+    /// The map file: Moving AI .map, PNG/PNM bitmap, GeoJSON, .poly, earcut
+    /// .json, .obj, .mesh, or a Tiled level (.tmx, .tmj, Tiled JSON .json).
     pub map: PathBuf,
     /// Output .mtr file; `-` writes it to standard output (the statistics
     /// then go to stderr).
@@ -90,7 +90,7 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
         }
     }
     ui.summary(format!(
-        "compiled {} → {} ({} bytes): {} MTRs, coverage {:.2}%, {:.2} s",
+        "compiled {} → {} ({} bytes): {}, coverage {:.2}%, {:.2} s",
         args.map.display(),
         if to_stdout {
             "standard output".to_string()
@@ -98,7 +98,7 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
             args.output.display().to_string()
         },
         bytes.len(),
-        compiled.mtrs.len(),
+        mtrc::error::count(compiled.mtrs.len(), "MTR"),
         100.0 * compiled.stats.coverage(),
         start.elapsed().as_secs_f64()
     ));

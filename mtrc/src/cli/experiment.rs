@@ -264,10 +264,10 @@ pub fn load_scene(path: &Path, compile: &super::CompileArgs, ui: Ui) -> anyhow::
         super::warn_doubtful(&built, path, Some(mtrc::quality::DEFAULT_MIN_COVERAGE), ui);
         let compiled = built.compiled;
         ui.note(format!(
-            "compiled {} in {:.1} s ({} MTRs)",
+            "compiled {} in {:.1} s ({})",
             path.display(),
             t0.elapsed().as_secs_f64(),
-            compiled.mtrs.len()
+            mtrc::error::count(compiled.mtrs.len(), "MTR")
         ));
         mtrc::mtrfile::try_to_bytes(&compiled)
             .with_context(|| format!("{}: cannot encode the compiled map", path.display()))?

@@ -166,9 +166,9 @@ pub fn run(args: Args, ui: Ui) -> anyhow::Result<()> {
                 );
                 let c = b.compiled;
                 ui.note(format_args!(
-                    "compiled in memory: {} MA edges, {} MTRs, coverage {:.2}%",
-                    c.graph.edges.len(),
-                    c.mtrs.len(),
+                    "compiled in memory: {}, {}, coverage {:.2}%",
+                    mtrc::error::count(c.graph.edges.len(), "MA edge"),
+                    mtrc::error::count(c.mtrs.len(), "MTR"),
                     100.0 * c.stats.coverage()
                 ));
                 (b.map, Some(c))

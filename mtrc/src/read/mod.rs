@@ -269,25 +269,34 @@ pub fn read_map(path: &Path, opts: &ReadOptions) -> Result<Map, ReadError> {
         file: shown.clone(),
         source: e,
     })?;
+    let bytes = without_bom(&bytes);
     let format = match opts.format {
         Some(f) => f,
-        None => detect_format(&shown, &bytes)?,
+        None => detect_format(&shown, bytes)?,
     };
-    let mut map = read_map_bytes(&shown, &bytes, format, opts)?;
+    let mut map = read_map_bytes(&shown, bytes, format, opts)?;
     if let Some(stem) = path.file_stem().and_then(|s| s.to_str()) {
         map.name = stem.to_string();
     }
     Ok(map)
 }
 
+/// `bytes` without a leading UTF-8 byte-order mark, which editors on some
+/// systems put at the start of text files (no binary format read here
+/// starts with those three bytes).
+fn without_bom(bytes: &[u8]) -> &[u8] {
+    bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes)
+}
+
 /// Reads a map from bytes. `name` is used in errors and (its stem) as the
-/// map's name.
+/// map's name. A leading UTF-8 byte-order mark is skipped.
 pub fn read_map_bytes(
     name: &str,
     bytes: &[u8],
     format: Format,
     opts: &ReadOptions,
 ) -> Result<Map, ReadError> {
+    let bytes = without_bom(bytes);
     let cs = opts.cell_size();
     if !(cs.is_finite() && cs > 0.0) {
         return Err(ReadError::inn(

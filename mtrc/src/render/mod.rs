@@ -317,8 +317,8 @@ pub fn render(scene: &Scene<'_>, opts: &RenderOptions) -> Result<Canvas, RenderE
         }
         let free = g.free_count().max(1);
         subtitle = format!(
-            "{} MTRs; {:.2}% of {} free cells covered",
-            scene.mtrs.len(),
+            "{}; {:.2}% of {} free cells covered",
+            crate::error::count(scene.mtrs.len(), "MTR"),
             100.0 * (free - uncovered.min(free)) as f64 / free as f64,
             g.free_count()
         );
