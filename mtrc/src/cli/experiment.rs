@@ -255,9 +255,18 @@ pub fn load_scene(path: &Path, compile: &super::CompileArgs, ui: Ui) -> anyhow::
         |s| s.to_string_lossy().into_owned(),
     );
     let bytes = if path.extension().is_some_and(|e| e == "mtr") {
-        std::fs::read(path)
+        let bytes = std::fs::read(path)
             .with_context(|| format!("{}: cannot read", path.display()))
-            .map_err(super::bad_input)?
+            .map_err(super::bad_input)?;
+        // Named as `mtrc inspect` names it (the scene's own check below
+        // knows only the stem).
+        if let Err(e) = mtr_runtime::map::MtrMap::from_bytes(&bytes) {
+            return Err(super::bad_input(anyhow::anyhow!(
+                "{}: invalid .mtr file: {e}",
+                path.display()
+            )));
+        }
+        bytes
     } else {
         let t0 = Instant::now();
         let built = super::compile_map(path, compile, None, ui)?;
