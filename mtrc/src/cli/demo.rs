@@ -28,7 +28,7 @@ pub struct Args {
 }
 
 /// The demo's cameras. Left out: the IO cameras (their planning costs
-/// about 17× the MTR camera's, so they alone would take the minute) and
+/// about 19× the MTR camera's at IO-25, so they alone would take the minute) and
 /// the MTR camera without ghosts (whether ghosts help depends on whether a
 /// run loses the group for good, which takes many runs to measure: in 4 runs
 /// it came out either way; `mtrc experiment fig7`).
@@ -97,7 +97,7 @@ pub fn run(a: Args, ui: Ui) -> anyhow::Result<()> {
         (32.0 * 10_000.0) / (a.runs as f64 * a.steps as f64)
     );
     println!(
-        "   alone costs about 17× the MTR camera's) and no mtr-noghost (whether ghosts help shows only over many runs: `experiment fig7`)."
+        "   alone costs about 19× the MTR camera's) and no mtr-noghost (whether ghosts help shows only over many runs: `experiment fig7`)."
     );
     println!(
         "   Few but long runs keep the cameras in RESULTS.md's order; the numbers themselves move by a few hundredths."
