@@ -187,12 +187,7 @@ pub const MAX_STEPS: u32 = 1_000_000;
 
 /// Parses `--steps`: a whole number from 1 to [`MAX_STEPS`].
 pub fn parse_steps(s: &str) -> Result<u32, String> {
-    match s.parse::<u32>() {
-        Ok(n) if (1..=MAX_STEPS).contains(&n) => Ok(n),
-        _ => Err(format!(
-            "expected a whole number of steps from 1 to {MAX_STEPS}"
-        )),
-    }
+    whole_from_1(s, MAX_STEPS, "steps")
 }
 
 /// Upper bound of `--threads`: more workers than this only cost start-up time.
@@ -200,11 +195,17 @@ pub const MAX_THREADS: usize = 512;
 
 /// Parses `--threads`: a whole number from 1 to [`MAX_THREADS`].
 pub fn parse_threads(s: &str) -> Result<usize, String> {
-    match s.parse::<usize>() {
-        Ok(n) if (1..=MAX_THREADS).contains(&n) => Ok(n),
-        _ => Err(format!(
-            "expected a whole number of worker threads from 1 to {MAX_THREADS}"
-        )),
+    whole_from_1(s, MAX_THREADS, "worker threads")
+}
+
+/// A whole number of `what` from 1 to `max`, or the message saying so.
+fn whole_from_1<T>(s: &str, max: T, what: &str) -> Result<T, String>
+where
+    T: std::str::FromStr + PartialOrd + From<u8> + std::fmt::Display,
+{
+    match s.parse::<T>() {
+        Ok(n) if n >= T::from(1) && n <= max => Ok(n),
+        _ => Err(format!("expected a whole number of {what} from 1 to {max}")),
     }
 }
 
