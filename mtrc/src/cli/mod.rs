@@ -201,7 +201,7 @@ pub fn parse_threads(s: &str) -> Result<usize, String> {
 /// A whole number of `what` from 1 to `max`, or the message saying so.
 fn whole_from_1<T>(s: &str, max: T, what: &str) -> Result<T, String>
 where
-    T: std::str::FromStr + PartialOrd + From<u8> + std::fmt::Display,
+    T: core::str::FromStr + PartialOrd + From<u8> + core::fmt::Display,
 {
     match s.parse::<T>() {
         Ok(n) if n >= T::from(1) && n <= max => Ok(n),
