@@ -175,10 +175,12 @@ mod tests {
             std::thread::spawn(move || std::fs::read(fifo).unwrap())
         };
         write_atomic(&fifo, b"through the pipe").unwrap();
-        assert_eq!(reader.join().unwrap(), b"through the pipe");
+        // Before joining: were the pipe replaced, the reader would wait on
+        // it for ever, and the test would hang instead of failing.
         use std::os::unix::fs::FileTypeExt;
         let m = std::fs::symlink_metadata(&fifo).unwrap();
         assert!(m.file_type().is_fifo(), "the pipe was replaced by a file");
+        assert_eq!(reader.join().unwrap(), b"through the pipe");
         assert_eq!(names(&dir), ["pipe"]);
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -54,6 +54,7 @@ pub fn compile_file_with(
     params: &CompileParams,
 ) -> Result<Vec<u8>, PipelineError> {
     let map = crate::read::read_map(path, read)?;
+    crate::read::check_encodable(&path.display().to_string(), &map.grid)?;
     let compiled = crate::compile::compile(&map, params)?;
     Ok(crate::mtrfile::try_to_bytes(&compiled)?)
 }
@@ -71,6 +72,7 @@ pub fn compile_bytes(
     params: &CompileParams,
 ) -> Result<Vec<u8>, PipelineError> {
     let map = crate::read::read_map_bytes(name, bytes, format, read)?;
+    crate::read::check_encodable(name, &map.grid)?;
     let compiled = crate::compile::compile(&map, params)?;
     Ok(crate::mtrfile::try_to_bytes(&compiled)?)
 }

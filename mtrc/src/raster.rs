@@ -318,6 +318,20 @@ fn round_sizes_from(x: f64) -> impl Iterator<Item = f64> {
         .filter(move |&c| c >= x)
 }
 
+/// The smallest cell size of three significant digits, from `start` up,
+/// whose grid over `lo..hi` [`fits`] `limit` cells and the `.mtr` format
+/// (after 10,000 tries of 0.1 % more, the last one tried).
+pub(crate) fn smallest_fitting(lo: Point, hi: Point, start: f64, limit: u64) -> f64 {
+    let mut smallest = round_up_3(start);
+    for _ in 0..10_000 {
+        if fits(lo, hi, smallest, limit) {
+            break;
+        }
+        smallest = round_up_3(smallest * 1.001);
+    }
+    smallest
+}
+
 /// The advice for a box too large at its cell size: the smallest cell size
 /// (three significant digits) whose grid fits [`crate::read::MAX_CELLS`],
 /// and the first round size at least that big whose grid has at most
@@ -338,13 +352,7 @@ pub fn cell_size_hint(lo: Point, hi: Point) -> Option<Hint> {
         .sqrt()
         .max(side / limit.min(u64::from(mtr_format::layout::MAX_SIDE)) as f64)
         .max(reach / mtr_format::read::GEOMETRY_RESOLUTION);
-    let mut smallest = round_up_3(start);
-    for _ in 0..10_000 {
-        if fits(lo, hi, smallest, limit) {
-            break;
-        }
-        smallest = round_up_3(smallest * 1.001);
-    }
+    let smallest = smallest_fitting(lo, hi, start, limit);
     let suggested = round_sizes_from(smallest).find(|&c| fits(lo, hi, c, SUGGESTED_CELLS))?;
     let (w, h) = frame_size(lo, hi, suggested);
     Some(Hint::CellSize(Box::new(crate::error::CellSizeAdvice {

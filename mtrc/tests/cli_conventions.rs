@@ -361,7 +361,7 @@ fn a_grid_the_format_cannot_hold_is_refused_before_compiling() {
                 "-o",
                 "out.mtr",
             ],
-            "a .mtr file keeps cells exact",
+            "below the smallest a .mtr file holds",
         ),
         (
             vec!["compile", "wide.map", "-o", "out.mtr"],
@@ -379,6 +379,42 @@ fn a_grid_the_format_cannot_hold_is_refused_before_compiling() {
     for out in ["out.mtr", "out.svg", "exp"] {
         assert!(!d.join(out).exists(), "{out} was written");
     }
+    // The cell size the message names does fit: the map compiles with it
+    // (a box where the corner's rounding at the first size tried misled).
+    std::fs::write(
+        d.join("far.geojson"),
+        format!(
+            r#"{{"type":"FeatureCollection","features":[{{"type":"Feature","properties":{{"role":"boundary"}},"geometry":{{"type":"Polygon","coordinates":{}}}}}]}}"#,
+            ring(100, 1_133_712, 1_100, 1_134_712)
+        ),
+    )
+    .unwrap();
+    let (code, _, err) = mtrc_in(&d, &["compile", "far.geojson", "-o", "far.mtr"]);
+    assert_eq!(code, 2, "{err}");
+    let size = err
+        .split("a cell size of at least ")
+        .nth(1)
+        .map(str::trim)
+        .expect("a cell size named");
+    let (code, _, err) = mtrc_in(
+        &d,
+        &[
+            "compile",
+            "far.geojson",
+            "--cell-size",
+            size,
+            "-o",
+            "far.mtr",
+            "-q",
+        ],
+    );
+    assert_eq!(code, 0, "--cell-size {size}: {err}");
+    // Reading alone is not refused: a picture of the map needs no file.
+    let (code, _, err) = mtrc_in(
+        &d,
+        &["render", "utm.geojson", "--layer", "map", "-o", "m.svg"],
+    );
+    assert_eq!(code, 0, "{err}");
     std::fs::remove_dir_all(&d).unwrap();
 }
 
@@ -409,7 +445,7 @@ fn an_output_link_is_followed_and_a_pipe_is_written_to() {
     };
     let (code, _, err) = mtrc_in(&d, &["compile", "rss.geojson", "-o", "pipe", "-q"]);
     assert_eq!(code, 0, "{err}");
-    assert_eq!(reader.join().unwrap(), direct);
+    // Before joining: a replaced pipe would leave the reader waiting.
     use std::os::unix::fs::FileTypeExt;
     assert!(
         std::fs::symlink_metadata(&fifo)
@@ -417,6 +453,18 @@ fn an_output_link_is_followed_and_a_pipe_is_written_to() {
             .file_type()
             .is_fifo()
     );
+    assert_eq!(reader.join().unwrap(), direct);
+    // `/dev/stdout` is standard output, as `-` is: the file alone on it,
+    // the statistics on stderr (regression: they were mixed into the file).
+    let (code, out, err) = mtrc_in(&d, &["compile", "rss.geojson", "-o", "/dev/stdout"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out == direct,
+        "{} bytes on stdout, {} expected",
+        out.len(),
+        direct.len()
+    );
+    assert!(err.contains("free cells"), "{err}");
     std::fs::remove_dir_all(&d).unwrap();
 }
 
@@ -475,5 +523,23 @@ fn options_out_of_range_and_quiet_mean_what_they_say() {
         String::from_utf8_lossy(&out)
     );
     assert!(!d.join("r.svg").exists());
+    // A selection that keeps no row of the CSV: an error, nothing written
+    // (regression: empty tables and a CSV that --combine then refused).
+    let (code, _, err) = mtrc_in(
+        &d,
+        &[
+            "experiment",
+            "fig6",
+            "--combine",
+            "e/fig6.csv",
+            "--targets",
+            "7",
+            "--out",
+            "c",
+        ],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no row"), "{err}");
+    assert!(!d.join("c").exists());
     std::fs::remove_dir_all(&d).unwrap();
 }

@@ -517,8 +517,15 @@ fn lines(title: &str, rows: &[Row], sweep: Sweep) -> String {
 /// the other columns, where not empty, a non-negative number (a fraction
 /// at most 1); at least one data line.
 pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().ok_or("empty CSV")?.split(',').collect();
+    let records = csv_records(text)?;
+    let mut lines = records.iter();
+    let header: Vec<&str> = lines
+        .next()
+        .ok_or("empty CSV")?
+        .1
+        .iter()
+        .map(String::as_str)
+        .collect();
     let col = |name: &str| header.iter().position(|h| *h == name);
     for need in [
         "env",
@@ -536,12 +543,12 @@ pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
         }
     }
     let mut rows = Vec::new();
-    for (i, line) in lines.enumerate() {
-        if line.trim().is_empty() {
+    for (at, fields) in lines {
+        let at = *at;
+        if fields.len() == 1 && fields[0].trim().is_empty() {
             continue;
         }
-        let at = i + 2;
-        let f: Vec<&str> = line.split(',').collect();
+        let f: Vec<&str> = fields.iter().map(String::as_str).collect();
         if f.len() != header.len() {
             return Err(format!(
                 "line {at}: expected {} fields as the header has, found {}",
@@ -569,6 +576,8 @@ pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
             let v = num(name)?;
             if v.is_nan() || (0.0..=max).contains(&v) {
                 Ok(v)
+            } else if max == f64::MAX {
+                Err(bad(name, "a number of at least 0", get(name).unwrap_or("")))
             } else {
                 Err(bad(
                     name,
@@ -629,6 +638,52 @@ pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
         return Err("no data lines after the header".into());
     }
     Ok(rows)
+}
+
+/// The records of a CSV text as [`csv`] writes them (RFC 4180: a field in
+/// double quotes may hold commas, line breaks and doubled quotes), each
+/// with the line it starts on (1 for the first).
+fn csv_records(text: &str) -> Result<Vec<(usize, Vec<String>)>, String> {
+    let mut records = Vec::new();
+    let (mut fields, mut field) = (Vec::new(), String::new());
+    let (mut line, mut start) = (1usize, 1usize);
+    let mut chars = text.chars().peekable();
+    let mut quoted = false;
+    while let Some(c) = chars.next() {
+        match (quoted, c) {
+            (true, '"') if chars.peek() == Some(&'"') => {
+                chars.next();
+                field.push('"');
+            }
+            (true, '"') => quoted = false,
+            (true, c) => {
+                if c == '\n' {
+                    line += 1;
+                }
+                field.push(c);
+            }
+            (false, '"') if field.is_empty() => quoted = true,
+            (false, ',') => fields.push(core::mem::take(&mut field)),
+            (false, '\n') => {
+                if field.ends_with('\r') {
+                    field.pop();
+                }
+                fields.push(core::mem::take(&mut field));
+                records.push((start, core::mem::take(&mut fields)));
+                line += 1;
+                start = line;
+            }
+            (false, c) => field.push(c),
+        }
+    }
+    if quoted {
+        return Err(format!("line {start}: a quoted field is not closed"));
+    }
+    if !field.is_empty() || !fields.is_empty() {
+        fields.push(field);
+        records.push((start, fields));
+    }
+    Ok(records)
 }
 
 /// Orders rows from several files: environments in first-seen order, then

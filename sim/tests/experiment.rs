@@ -178,6 +178,21 @@ fn a_csv_no_run_could_write_is_refused() {
     }
     // An optional column left empty (as an older version wrote) is not an error.
     assert!(mtr_sim::report::parse_csv(&with("camera_accel_p95", "")).is_ok());
+    // A map's name with a comma, a quote or a line break, as the writer
+    // quotes it, reads back (regression: the reader split on every comma).
+    let mut named = rows.clone();
+    for (r, name) in named
+        .iter_mut()
+        .zip(["a,b", "say \"x\"", "two\nlines"].iter().cycle())
+    {
+        r.env = name.to_string();
+    }
+    let text = mtr_sim::report::csv(&named);
+    let back = mtr_sim::report::parse_csv(&text).expect("quoted names");
+    assert_eq!(mtr_sim::report::csv(&back), text);
+    let open_quote = format!("{header}\n\"a,{}\n", first.split_once(',').unwrap().1);
+    let e = mtr_sim::report::parse_csv(&open_quote).unwrap_err();
+    assert!(e.contains("not closed"), "{e}");
 }
 
 /// `mtrc experiment --combine` builds its tables from CSV files. With four

@@ -194,6 +194,11 @@ fn combine(
             && (select.targets.is_empty() || select.targets.contains(&r.targets))
             && (select.speed_ratios.is_empty() || select.speed_ratios.contains(&r.speed_ratio))
     });
+    if rows.is_empty() {
+        return Err(super::bad_input(anyhow::anyhow!(
+            "no row of the CSV files matches the --cameras, --targets and --speed-ratios given; nothing written"
+        )));
+    }
     mtr_sim::report::sort_rows(&mut rows);
     let mut protocols: Vec<String> = Vec::new();
     for r in &rows {

@@ -391,6 +391,7 @@ pub fn compile_map(
     use anyhow::Context as _;
     let kind = InputKind::of(path, args.read.format);
     let map = args.read.read(path, ui)?;
+    mtrc::read::check_encodable(&path.display().to_string(), &map.grid).map_err(bad_input)?;
     ui.note(format_args!(
         "read {}: {}x{} cells, {} free",
         path.display(),
@@ -459,9 +460,36 @@ pub fn warn_doubtful(b: &Built, path: &std::path::Path, coverage_floor: Option<f
     }
 }
 
-/// `true` for the output path `-`: standard output.
+/// `true` for the output path `-`, and for a path that names the file
+/// standard output already is (`/dev/stdout`, `/proc/self/fd/1`, or the
+/// file the shell redirected it to): both write to standard output, with
+/// the statistics on stderr and the terminal guard, instead of replacing
+/// that file by a rename.
 pub fn is_stdout(path: &std::path::Path) -> bool {
-    path.as_os_str() == "-"
+    path.as_os_str() == "-" || names_stdout(path)
+}
+
+/// Whether `path` is the same file (device and inode) as standard output.
+#[cfg(unix)]
+fn names_stdout(path: &std::path::Path) -> bool {
+    use std::os::fd::AsFd as _;
+    use std::os::unix::fs::MetadataExt as _;
+    let Ok(target) = std::fs::metadata(path) else {
+        return false;
+    };
+    let Ok(fd) = std::io::stdout().as_fd().try_clone_to_owned() else {
+        return false;
+    };
+    match std::fs::File::from(fd).metadata() {
+        Ok(out) => out.dev() == target.dev() && out.ino() == target.ino(),
+        Err(_) => false,
+    }
+}
+
+/// Whether `path` is standard output (only `-` off Unix).
+#[cfg(not(unix))]
+fn names_stdout(_path: &std::path::Path) -> bool {
+    false
 }
 
 /// `true` when `a` and `b` name the same existing file (also through a

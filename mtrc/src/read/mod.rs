@@ -322,7 +322,6 @@ pub fn read_map_bytes(
             (grid, None)
         }
     };
-    check_encodable(name, &grid)?;
     let stem = Path::new(name)
         .file_stem()
         .and_then(|s| s.to_str())
@@ -336,16 +335,24 @@ pub fn read_map_bytes(
     })
 }
 
-/// Refuses a grid the `.mtr` format cannot hold, before anything is
-/// compiled: a side above [`mtr_format::layout::MAX_SIDE`] cells, or
-/// coordinates the format's geometry rule excludes
-/// ([`mtr_format::read::geometry_fits`] on the header's `f32` values: the
-/// grid within 2¹⁶ cells of the coordinate origin, and within 2⁶⁴ world
-/// units). The message says what would fit.
-pub(crate) fn check_encodable(name: &str, grid: &crate::map::Grid) -> Result<(), ReadError> {
+/// Refuses a grid the `.mtr` format cannot hold, so a command that is to
+/// write or load one says so before compiling anything: a side above
+/// [`mtr_format::layout::MAX_SIDE`] cells, or coordinates the format's
+/// geometry rule excludes ([`mtr_format::read::geometry_fits`] on the
+/// header's `f32` values: a cell size of at least 2⁻⁶⁴, the grid within
+/// 2⁶⁴ world units and within 2¹⁶ cells of the coordinate origin). The
+/// message says what would fit. Reading a map does not apply it (a picture
+/// of the map, or a compile timed by `bench`, needs no file);
+/// [`crate::pipeline`] and the command line's compiling commands do.
+///
+/// # Errors
+/// [`ReadError::In`] at `grid`, naming the limit.
+pub fn check_encodable(name: &str, grid: &crate::map::Grid) -> Result<(), ReadError> {
     use crate::error::number;
     use mtr_format::layout::MAX_SIDE;
-    use mtr_format::read::{GEOMETRY_RESOLUTION, MAX_COORD, geometry_fits, grid_reach};
+    use mtr_format::read::{
+        GEOMETRY_RESOLUTION, MAX_COORD, MIN_CELL_SIZE, geometry_fits, grid_reach,
+    };
     let (w, h) = (grid.width, grid.height);
     if w > MAX_SIDE || h > MAX_SIDE {
         return Err(ReadError::inn(
@@ -363,20 +370,32 @@ pub(crate) fn check_encodable(name: &str, grid: &crate::map::Grid) -> Result<(),
         return Ok(());
     }
     let reach = grid_reach(w, h, cs, origin);
-    let msg = if reach.is_nan() || reach > MAX_COORD {
+    let msg = if f64::from(cs).is_nan() || f64::from(cs) < MIN_CELL_SIZE {
         format!(
-            "coordinates reach {} world units, beyond the {} a .mtr file holds; scale the map down",
-            number(reach),
-            number(MAX_COORD)
+            "a cell size of {} is below the smallest a .mtr file holds, 2^-64 ({MIN_CELL_SIZE:.2e}); use a larger --cell-size",
+            number(grid.cell_size),
+        )
+    } else if reach.is_nan() || reach > MAX_COORD {
+        format!(
+            "coordinates reach {reach:.3e} world units, beyond the 2^64 ({MAX_COORD:.2e}) a .mtr file holds; use a smaller --cell-size, or coordinates nearer the origin"
         )
     } else {
+        // The same world box at a larger cell size, searched as the
+        // too-large hint searches (the grid's corners move with the size).
+        let lo = grid.origin;
+        let hi = [
+            grid.origin[0] + f64::from(w) * grid.cell_size,
+            grid.origin[1] + f64::from(h) * grid.cell_size,
+        ];
+        let start = reach / GEOMETRY_RESOLUTION;
+        let fit = crate::raster::smallest_fitting(lo, hi, start, MAX_CELLS);
         format!(
             "the grid's corners reach {} world units from the coordinate origin, more than {} cells of {} (a .mtr file keeps cells exact in f32 only within {} cells of the origin); move the map next to the origin (subtract its lower-left corner from every coordinate) or use a cell size of at least {}",
             number(reach),
             GEOMETRY_RESOLUTION,
             number(f64::from(cs)),
             GEOMETRY_RESOLUTION,
-            number(crate::raster::round_up_3(reach / GEOMETRY_RESOLUTION))
+            number(fit)
         )
     };
     Err(ReadError::inn(name, "grid", msg))
