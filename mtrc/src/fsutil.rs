@@ -5,7 +5,8 @@
 //! A symbolic link is followed (the file it names is replaced, the link
 //! stays), and an output that is not a regular file — `/dev/null`, a
 //! terminal, a named pipe — is written to in place, as a shell
-//! redirection would, instead of being replaced by a file.
+//! redirection would, instead of being replaced by a file (a pipe with no
+//! reader waits for one, as with a redirection).
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
