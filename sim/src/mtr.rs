@@ -192,11 +192,17 @@ pub struct MtrScene {
 }
 
 impl MtrScene {
-    /// Checks that the bytes load, with the loader's error.
-    pub fn new(name: impl Into<String>, bytes: Vec<u8>) -> Result<MtrScene, String> {
-        let name = name.into();
-        MtrMap::from_bytes(&bytes).map_err(|e| format!("{name}: not a loadable .mtr file: {e}"))?;
-        Ok(MtrScene { name, bytes })
+    /// Checks that the bytes load; the loader's error otherwise (the
+    /// caller names the file it read them from).
+    pub fn new(
+        name: impl Into<String>,
+        bytes: Vec<u8>,
+    ) -> Result<MtrScene, mtr_runtime::LoadError> {
+        MtrMap::from_bytes(&bytes)?;
+        Ok(MtrScene {
+            name: name.into(),
+            bytes,
+        })
     }
 }
 

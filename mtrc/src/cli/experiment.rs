@@ -260,18 +260,9 @@ pub fn load_scene(path: &Path, compile: &super::CompileArgs, ui: Ui) -> anyhow::
         |s| s.to_string_lossy().into_owned(),
     );
     let bytes = if path.extension().is_some_and(|e| e == "mtr") {
-        let bytes = std::fs::read(path)
+        std::fs::read(path)
             .with_context(|| format!("{}: cannot read", path.display()))
-            .map_err(super::bad_input)?;
-        // Named as `mtrc inspect` names it (the scene's own check below
-        // knows only the stem).
-        if let Err(e) = mtr_runtime::map::MtrMap::from_bytes(&bytes) {
-            return Err(super::bad_input(anyhow::anyhow!(
-                "{}: invalid .mtr file: {e}",
-                path.display()
-            )));
-        }
-        bytes
+            .map_err(super::bad_input)?
     } else {
         let t0 = Instant::now();
         let built = super::compile_map(path, compile, None, ui)?;
@@ -286,7 +277,13 @@ pub fn load_scene(path: &Path, compile: &super::CompileArgs, ui: Ui) -> anyhow::
         mtrc::mtrfile::try_to_bytes(&compiled)
             .with_context(|| format!("{}: cannot encode the compiled map", path.display()))?
     };
-    MtrScene::new(name, bytes).map_err(|e| super::bad_input(anyhow::anyhow!(e)))
+    // Named by its path, as `mtrc inspect` names an invalid file.
+    MtrScene::new(name, bytes).map_err(|e| {
+        super::bad_input(anyhow::anyhow!(
+            "{}: invalid .mtr file: {e}",
+            path.display()
+        ))
+    })
 }
 
 /// Which data points of a preset to run: cameras, target counts and speed
