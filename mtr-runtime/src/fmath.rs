@@ -12,8 +12,9 @@
 //! group, those calls were about a tenth of `Planner::step`'s instructions.
 //!
 //! * [`sqrt`]: the FPU's square root on hard-float ARM, `libm::sqrtf`
-//!   elsewhere; every square root the runtime takes goes through it. Both are IEEE 754's correctly rounded square root (libm's
-//!   generic one is written to be), so they give the same bits for every
+//!   elsewhere; every square root the runtime takes goes through it. Both
+//!   are IEEE 754's correctly rounded square root (libm's generic one is
+//!   written to be), so they give the same bits for every
 //!   input that is not a NaN; a NaN stays a NaN (its payload may differ).
 //!   That needs the FPU in its reset mode — round to nearest, subnormals
 //!   kept (FPSCR.FZ = 0) — which the rest of the runtime's float arithmetic

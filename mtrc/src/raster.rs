@@ -259,8 +259,8 @@ pub const SUGGESTED_CELLS: u64 = 1 << 20;
 
 /// Largest coordinate magnitude a map may use: the `.mtr` format's
 /// ([`mtr_format::read::MAX_COORD`], 2⁶⁴; its geometry rule also keeps the
-/// grid within 2¹⁶ cells of the origin, which [`crate::read`] checks once
-/// the grid is known). [Unit: world units]
+/// grid within 2¹⁶ cells of the origin, which
+/// [`crate::read::check_encodable`] checks before a map is compiled). [Unit: world units]
 pub const MAX_COORD: f64 = mtr_format::read::MAX_COORD;
 
 /// Width and height of the grid over `lo..hi` at cell size `cs`, as floats

@@ -150,18 +150,22 @@ impl CellCache {
     /// nothing.
     #[inline]
     pub(crate) fn get(&self, cell: u32) -> Option<CellRead> {
-        let p = self.places.get(Self::place(cell))?;
-        (p.key == cell.wrapping_add(1) && p.key != 0 && p.read.info & SLOT_READ == 0)
-            .then_some(p.read)
+        self.held(cell).filter(|r| r.info & SLOT_READ == 0)
     }
 
     /// Switch slot `c`'s interval in `cell` (as [`Self::put_slot`] held
     /// it) if it is held; never for `u32::MAX`.
     #[inline]
     pub(crate) fn get_slot(&self, cell: u32, c: usize) -> Option<[f32; 2]> {
-        let p = self.places.get(Self::place(cell))?;
         let tag = SLOT_READ | c as u32;
-        (p.key == cell.wrapping_add(1) && p.key != 0 && p.read.info == tag).then_some(p.read.v0)
+        self.held(cell).filter(|r| r.info == tag).map(|r| r.v0)
+    }
+
+    /// What `cell`'s place holds, if it holds `cell` (of either kind).
+    #[inline]
+    fn held(&self, cell: u32) -> Option<CellRead> {
+        let p = self.places.get(Self::place(cell))?;
+        (p.key == cell.wrapping_add(1) && p.key != 0).then_some(p.read)
     }
 
     /// Holds `v` as switch slot `c`'s interval in `cell` (`c < SLOTS`), in
