@@ -26,6 +26,13 @@
 //!   do; of two equal values the bound is returned, which for `+0.0` and
 //!   `−0.0` fixes what `max`/`min` leave unspecified (so it is also the
 //!   same on every target, which `f32::max` does not promise).
+//! * [`sort_total`]: the values in `f32::total_cmp` order, as
+//!   `sort_unstable_by(f32::total_cmp)` leaves them (values that order
+//!   equal have the same bits, so every correct sort leaves the same
+//!   array), by heapsort: a few hundred bytes of code where the library's
+//!   sort is about 6.5 KB in the WebAssembly build, no panic path, and
+//!   O(n log n) with no allocation. The planner sorts its targets' bearings
+//!   with it once a frame.
 
 /// The correctly rounded square root of `x` (see the module overview):
 /// `VSQRT.F32` on hard-float ARM, [`libm::sqrtf`] elsewhere.
@@ -74,6 +81,64 @@ pub fn max_sel(x: f32, lo: f32) -> f32 {
 #[inline(always)]
 pub fn min_sel(x: f32, hi: f32) -> f32 {
     if x < hi { x } else { hi }
+}
+
+/// `x`'s place in `f32::total_cmp` order as a signed integer (the map
+/// `total_cmp` itself compares by): negative floats' magnitude bits are
+/// flipped, so the integers order as the floats do.
+#[inline]
+fn total_key(x: f32) -> i32 {
+    let k = x.to_bits() as i32;
+    k ^ (((k >> 31) as u32) >> 1) as i32
+}
+
+/// Sorts `a` into `f32::total_cmp` order (see the module overview).
+pub fn sort_total(a: &mut [f32]) {
+    let n = a.len();
+    // Build a max-heap, then move its top behind the shrinking heap.
+    for root in (0..n / 2).rev() {
+        sift_down(a, root, n);
+    }
+    for end in (1..n).rev() {
+        if let (Some(&top), Some(&last)) = (a.first(), a.get(end)) {
+            put(a, 0, last);
+            put(a, end, top);
+        }
+        sift_down(a, 0, end);
+    }
+}
+
+/// Restores the max-heap order of `a[..end]` below `root`, whose two
+/// subtrees are heaps (`end` ≤ `a.len()`).
+fn sift_down(a: &mut [f32], mut root: usize, end: usize) {
+    let key = |a: &[f32], i: usize| a.get(i).filter(|_| i < end).map(|&x| (total_key(x), x));
+    while let Some((kt, top)) = key(a, root) {
+        let Some(mut child) = root.checked_mul(2).and_then(|c| c.checked_add(1)) else {
+            return;
+        };
+        let Some((mut kb, mut big)) = key(a, child) else {
+            return;
+        };
+        if let Some((kr, r)) = key(a, child + 1)
+            && kr > kb
+        {
+            (child, kb, big) = (child + 1, kr, r);
+        }
+        if kt >= kb {
+            return;
+        }
+        put(a, root, big);
+        put(a, child, top);
+        root = child;
+    }
+}
+
+/// `a[i] = x` where `i` is in range (nothing otherwise).
+#[inline]
+fn put(a: &mut [f32], i: usize, x: f32) {
+    if let Some(p) = a.get_mut(i) {
+        *p = x;
+    }
 }
 
 #[cfg(test)]
@@ -136,6 +201,37 @@ mod tests {
             }
         }
         assert!(tried > 4_000_000);
+    }
+
+    #[test]
+    fn sort_total_sorts_as_the_library_does() {
+        let xs = floats();
+        let mut rng = Rng(0x5eed_0001);
+        let mut lens: Vec<usize> = (0..40).collect();
+        lens.extend([100, 257, 1000, 4096]);
+        for &len in &lens {
+            for round in 0..20 {
+                // Draws from a few values (ties, both zeros, NaNs of both
+                // signs) or from every class of float.
+                let few = [0.0, -0.0, 1.0, -1.0, f32::NAN, -f32::NAN, f32::INFINITY];
+                let a: Vec<f32> = (0..len)
+                    .map(|_| {
+                        let r = rng.next() as usize;
+                        if round % 2 == 0 {
+                            few[r % few.len()]
+                        } else {
+                            xs[r % xs.len()]
+                        }
+                    })
+                    .collect();
+                let mut want = a.clone();
+                want.sort_unstable_by(f32::total_cmp);
+                let mut got = a.clone();
+                sort_total(&mut got);
+                let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&got), bits(&want), "len {len}, round {round}");
+            }
+        }
     }
 
     #[test]

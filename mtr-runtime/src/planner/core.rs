@@ -1833,7 +1833,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             return libm::atan2f(sy, sx);
         }
         let a = self.w.angles.get_mut(..m).unwrap_or(&mut []);
-        a.sort_unstable_by(f32::total_cmp);
+        fmath::sort_total(a);
         let a: &[f32] = a;
         let m = a.len();
         let ai = |j: usize| a.get(j).copied().unwrap_or(0.0);
