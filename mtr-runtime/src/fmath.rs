@@ -33,6 +33,12 @@
 //!   sort is about 6.5 KB in the WebAssembly build, no panic path, and
 //!   O(n log n) with no allocation. The planner sorts its targets' bearings
 //!   with it once a frame.
+//! * [`tan_acute`]: `tan x` for `0 < x < π/2`, bit for bit what
+//!   `libm::tanf` returns there — the same polynomial in `f64` on the same
+//!   two branches of its range — without libm's general argument reduction
+//!   (its Payne–Hanek path and table, about 2.5 KB of the WebAssembly
+//!   build), which that range never reaches. The planner takes the tangent
+//!   of half its view angle once, when it is created.
 
 /// The correctly rounded square root of `x` (see the module overview):
 /// `VSQRT.F32` on hard-float ARM, [`libm::sqrtf`] elsewhere.
@@ -81,6 +87,45 @@ pub fn max_sel(x: f32, lo: f32) -> f32 {
 #[inline(always)]
 pub fn min_sel(x: f32, hi: f32) -> f32 {
     if x < hi { x } else { hi }
+}
+
+/// `tan x` for `0 < x < π/2` (see the module overview); NaN outside that
+/// range (NaN included).
+pub fn tan_acute(x: f32) -> f32 {
+    // libm's `tanf` kernel on `[−π/4, π/4]` (the FreeBSD `__kernel_tandf`
+    // polynomial), returning `−1/r` for the odd quadrant.
+    const T: [f64; 6] = [
+        0.333_331_395_030_791_4,
+        0.133_392_002_712_976_74,
+        0.053_381_237_844_567_04,
+        0.024_528_318_116_654_728,
+        0.002_974_357_433_599_673,
+        0.009_465_647_849_436_732,
+    ];
+    fn kernel(x: f64, odd: bool) -> f32 {
+        let z = x * x;
+        let mut r = T[4] + z * T[5];
+        let t = T[2] + z * T[3];
+        let w = z * z;
+        let s = z * x;
+        let u = T[0] + z * T[1];
+        r = (x + s * u) + (s * w) * (t + w * r);
+        (if odd { -1.0 / r } else { r }) as f32
+    }
+    if !(x > 0.0 && x < core::f32::consts::FRAC_PI_2) {
+        return f32::NAN;
+    }
+    let ix = x.to_bits();
+    if ix < 0x3980_0000 {
+        // Below 2⁻¹²: tan x rounds to x.
+        x
+    } else if ix <= 0x3f49_0fda {
+        // Up to about π/4.
+        kernel(f64::from(x), false)
+    } else {
+        // Up to π/2 (libm's branch for up to 3π/4): tan x = −1/tan(x − π/2).
+        kernel(f64::from(x) - core::f64::consts::FRAC_PI_2, true)
+    }
 }
 
 /// `x`'s place in `f32::total_cmp` order as a signed integer (the map
@@ -231,6 +276,33 @@ mod tests {
                 let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                 assert_eq!(bits(&got), bits(&want), "len {len}, round {round}");
             }
+        }
+    }
+
+    /// Every float near the branch points, every 997th in between, and the
+    /// range's ends and a stretch outside it, against libm.
+    #[test]
+    fn tan_acute_is_libm_s_below_half_pi() {
+        let top = core::f32::consts::FRAC_PI_2.to_bits();
+        let near = |b: u32| b.saturating_sub(20_000)..b.saturating_add(20_000);
+        let mut bits: Vec<u32> = (1..top).step_by(997).collect();
+        for b in [1, 0x3980_0000, 0x3f49_0fda, top] {
+            bits.extend(near(b));
+        }
+        let mut inside = 0;
+        for b in bits {
+            let x = f32::from_bits(b);
+            let got = tan_acute(x);
+            if b > 0 && b < top {
+                inside += 1;
+                assert_eq!(got.to_bits(), libm::tanf(x).to_bits(), "tan({x:e})");
+            } else {
+                assert!(got.is_nan(), "tan({x:e}) outside the range");
+            }
+        }
+        assert!(inside > 1_000_000);
+        for x in [0.0, -0.0, -1.0, f32::NAN, f32::INFINITY, 2.0, 1e30] {
+            assert!(tan_acute(x).is_nan(), "{x}");
         }
     }
 

@@ -259,7 +259,7 @@ impl<'m, const H: usize> State<'m, H> {
         let tan_half = if !cfg.standoff || half >= core::f32::consts::FRAC_PI_2 {
             0.0
         } else {
-            libm::tanf(half)
+            fmath::tan_acute(half)
         };
         let mut pose = start;
         if !(pose.pos[0].is_finite() && pose.pos[1].is_finite()) {
