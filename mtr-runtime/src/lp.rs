@@ -40,6 +40,9 @@
 // `!(a <= b)` is deliberate: it also rejects NaN. Index loops walk
 // parallel fixed arrays.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+// No indexing: every read and write goes through `get` (see the variable
+// helpers), so no input reaches a panic.
+#![deny(clippy::indexing_slicing)]
 
 /// Outcome of [`Lp::solve`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -161,15 +164,25 @@ impl<const M: usize, const N: usize> Lp<M, N> {
         self.m = rows;
         self.n = vars;
         let (rm, vn) = (rows.min(M), vars.min(N));
-        for j in 0..vn {
-            self.c[j] = 0.0;
-            self.lo[j] = 0.0;
-            self.hi[j] = f64::INFINITY;
+        for v in self.c.iter_mut().take(vn) {
+            *v = 0.0;
         }
-        for r in 0..rm {
-            self.rlo[r] = 0.0;
-            self.rhi[r] = 0.0;
-            self.ts[r][..vn].fill(0.0);
+        for v in self.lo.iter_mut().take(vn) {
+            *v = 0.0;
+        }
+        for v in self.hi.iter_mut().take(vn) {
+            *v = f64::INFINITY;
+        }
+        for v in self.rlo.iter_mut().take(rm) {
+            *v = 0.0;
+        }
+        for v in self.rhi.iter_mut().take(rm) {
+            *v = 0.0;
+        }
+        for row in self.ts.iter_mut().take(rm) {
+            for v in row.iter_mut().take(vn) {
+                *v = 0.0;
+            }
         }
         self.status = LpStatus::InvalidInput;
         self.iterations = 0;
@@ -179,24 +192,24 @@ impl<const M: usize, const N: usize> Lp<M, N> {
     /// Objective coefficient and bounds of variable `j` (ignored if out of range).
     pub fn set_var(&mut self, j: usize, cost: f64, lo: f64, hi: f64) {
         if j < self.n.min(N) {
-            self.c[j] = cost;
-            self.lo[j] = lo;
-            self.hi[j] = hi;
+            wr(&mut self.c, j, cost);
+            wr(&mut self.lo, j, lo);
+            wr(&mut self.hi, j, hi);
         }
     }
 
     /// Range `lo ≤ a_r·x ≤ hi` of row `r` (ignored if out of range).
     pub fn set_row(&mut self, r: usize, lo: f64, hi: f64) {
         if r < self.m.min(M) {
-            self.rlo[r] = lo;
-            self.rhi[r] = hi;
+            wr(&mut self.rlo, r, lo);
+            wr(&mut self.rhi, r, hi);
         }
     }
 
     /// Matrix entry `a[r][j]` (ignored if out of range).
     pub fn set_coef(&mut self, r: usize, j: usize, v: f64) {
         if r < self.m.min(M) && j < self.n.min(N) {
-            self.ts[r][j] = v;
+            wr2(&mut self.ts, r, j, v);
         }
     }
 
@@ -217,36 +230,43 @@ impl<const M: usize, const N: usize> Lp<M, N> {
 
     /// The solution of the last optimal solve (length = number of variables).
     pub fn x(&self) -> &[f64] {
-        &self.xs[..self.n.min(N)]
+        self.xs.get(..self.n.min(N)).unwrap_or(&[])
+    }
+
+    /// Rows and structural variables, within the capacity (`solve` refuses
+    /// a problem above it before anything reads these).
+    fn dims(&self) -> (usize, usize) {
+        (self.m.min(M), self.n.min(N))
     }
 
     fn check_input(&self) -> Result<(), LpStatus> {
         if self.m > M || self.n > N {
             return Err(LpStatus::TooLarge);
         }
+        let (m, n) = self.dims();
         let bad_bounds = |lo: f64, hi: f64| {
             lo.is_nan() || hi.is_nan() || lo == f64::INFINITY || hi == f64::NEG_INFINITY
         };
-        for j in 0..self.n {
-            if !self.c[j].is_finite() || bad_bounds(self.lo[j], self.hi[j]) {
+        for j in 0..n {
+            if !rd(&self.c, j).is_finite() || bad_bounds(rd(&self.lo, j), rd(&self.hi, j)) {
                 return Err(LpStatus::InvalidInput);
             }
         }
-        for r in 0..self.m {
-            if bad_bounds(self.rlo[r], self.rhi[r]) {
+        for r in 0..m {
+            if bad_bounds(rd(&self.rlo, r), rd(&self.rhi, r)) {
                 return Err(LpStatus::InvalidInput);
             }
-            if self.ts[r][..self.n].iter().any(|v| !v.is_finite()) {
+            if (0..n).any(|j| !rd2(&self.ts, r, j).is_finite()) {
                 return Err(LpStatus::InvalidInput);
             }
         }
-        for j in 0..self.n {
-            if self.lo[j] > self.hi[j] {
+        for j in 0..n {
+            if rd(&self.lo, j) > rd(&self.hi, j) {
                 return Err(LpStatus::Infeasible);
             }
         }
-        for r in 0..self.m {
-            if self.rlo[r] > self.rhi[r] {
+        for r in 0..m {
+            if rd(&self.rlo, r) > rd(&self.rhi, r) {
                 return Err(LpStatus::Infeasible);
             }
         }
@@ -262,8 +282,8 @@ impl<const M: usize, const N: usize> Lp<M, N> {
         };
         if self.status == LpStatus::Optimal {
             let mut z = 0.0;
-            for j in 0..self.n {
-                z += self.c[j] * self.xs[j];
+            for j in 0..self.dims().1 {
+                z += rd(&self.c, j) * rd(&self.xs, j);
             }
             self.objective = z;
         }
@@ -271,68 +291,91 @@ impl<const M: usize, const N: usize> Lp<M, N> {
     }
 
     // ---- variable helpers: index j < n structural, n <= j < n+m logical ----
+    // Every index comes from a loop over the dimensions or from the basis,
+    // which holds only such indices; a read past them (none happens) is 0
+    // and a write is dropped, so no path can panic.
 
     fn bounds(&self, j: usize) -> (f64, f64) {
         if j < self.n {
-            (self.lo[j], self.hi[j])
+            (rd(&self.lo, j), rd(&self.hi, j))
         } else {
-            (self.rlo[j - self.n], self.rhi[j - self.n])
+            (rd(&self.rlo, j - self.n), rd(&self.rhi, j - self.n))
         }
     }
 
     fn value(&self, j: usize) -> f64 {
         if j < self.n {
-            self.xs[j]
+            rd(&self.xs, j)
         } else {
-            self.xl[j - self.n]
+            rd(&self.xl, j - self.n)
         }
     }
 
-    fn value_mut(&mut self, j: usize) -> &mut f64 {
+    fn value_mut(&mut self, j: usize) -> Option<&mut f64> {
         if j < self.n {
-            &mut self.xs[j]
+            self.xs.get_mut(j)
         } else {
-            &mut self.xl[j - self.n]
+            self.xl.get_mut(j - self.n)
+        }
+    }
+
+    fn set_value(&mut self, j: usize, v: f64) {
+        if let Some(x) = self.value_mut(j) {
+            *x = v;
+        }
+    }
+
+    fn add_value(&mut self, j: usize, dv: f64) {
+        if let Some(x) = self.value_mut(j) {
+            *x += dv;
         }
     }
 
     fn pos(&self, j: usize) -> usize {
-        if j < self.n {
-            self.pos_s[j]
+        let p = if j < self.n {
+            self.pos_s.get(j)
         } else {
-            self.pos_l[j - self.n]
-        }
+            self.pos_l.get(j - self.n)
+        };
+        p.copied().unwrap_or(usize::MAX)
     }
 
     fn set_pos(&mut self, j: usize, r: usize) {
-        if j < self.n {
-            self.pos_s[j] = r;
+        let p = if j < self.n {
+            self.pos_s.get_mut(j)
         } else {
-            self.pos_l[j - self.n] = r;
+            self.pos_l.get_mut(j - self.n)
+        };
+        if let Some(p) = p {
+            *p = r;
         }
     }
 
     fn col(&self, r: usize, j: usize) -> f64 {
         if j < self.n {
-            self.ts[r][j]
+            rd2(&self.ts, r, j)
         } else {
-            self.tl[r][j - self.n]
+            rd2(&self.tl, r, j - self.n)
         }
     }
 
     fn red_cost(&self, j: usize) -> f64 {
         if j < self.n {
-            self.ds[j]
+            rd(&self.ds, j)
         } else {
-            self.dl[j - self.n]
+            rd(&self.dl, j - self.n)
         }
+    }
+
+    fn basis_of(&self, r: usize) -> usize {
+        self.basis.get(r).copied().unwrap_or(usize::MAX)
     }
 
     /// Value and bounds of the basic variable of row r.
     fn basic(&self, r: usize, phase1: bool) -> (f64, f64, f64) {
-        let b = self.basis[r];
+        let b = self.basis_of(r);
         if b == usize::MAX {
-            (self.art[r], 0.0, if phase1 { f64::INFINITY } else { 0.0 })
+            (rd(&self.art, r), 0.0, if phase1 { f64::INFINITY } else { 0.0 })
         } else {
             let (lo, hi) = self.bounds(b);
             (self.value(b), lo, hi)
@@ -340,55 +383,68 @@ impl<const M: usize, const N: usize> Lp<M, N> {
     }
 
     fn run(&mut self) -> LpStatus {
-        let (m, n) = (self.m, self.n);
+        let (m, n) = self.dims();
         // Start: structurals nonbasic at a finite bound (or 0 if free).
         for j in 0..n {
-            let (lo, hi) = (self.lo[j], self.hi[j]);
-            self.xs[j] = if lo.is_finite() {
+            let (lo, hi) = (rd(&self.lo, j), rd(&self.hi, j));
+            let x = if lo.is_finite() {
                 lo
             } else if hi.is_finite() {
                 hi
             } else {
                 0.0
             };
-            self.pos_s[j] = usize::MAX;
+            wr(&mut self.xs, j, x);
+            if let Some(p) = self.pos_s.get_mut(j) {
+                *p = usize::MAX;
+            }
         }
         // Logicals nonbasic at the bound nearest a_r·x; artificials basic.
         for r in 0..m {
             let mut ax = 0.0;
             for j in 0..n {
-                ax += self.ts[r][j] * self.xs[j];
+                ax += rd2(&self.ts, r, j) * rd(&self.xs, j);
             }
-            let w = ax.max(self.rlo[r]).min(self.rhi[r]);
-            self.xl[r] = w;
-            self.pos_l[r] = usize::MAX;
+            let w = ax.max(rd(&self.rlo, r)).min(rd(&self.rhi, r));
+            wr(&mut self.xl, r, w);
+            if let Some(p) = self.pos_l.get_mut(r) {
+                *p = usize::MAX;
+            }
             // a·x − w + σ·art = 0  ⇒  art = σ·(w − a·x)
             let resid = w - ax;
             let sigma = if resid < 0.0 { -1.0 } else { 1.0 };
-            self.art[r] = sigma * resid;
-            self.basis[r] = usize::MAX;
+            wr(&mut self.art, r, sigma * resid);
+            if let Some(b) = self.basis.get_mut(r) {
+                *b = usize::MAX;
+            }
             // Tableau row = σ·(a_r, −e_r) (B = diag(σ), B⁻¹ = diag(σ)),
             // scaled in place: `ts` holds `a_r` until here.
-            for j in 0..n {
-                self.ts[r][j] *= sigma;
+            if let Some(row) = self.ts.get_mut(r) {
+                for v in row.iter_mut().take(n) {
+                    *v *= sigma;
+                }
             }
-            self.tl[r][..m].fill(0.0);
-            self.tl[r][r] = -sigma;
+            if let Some(row) = self.tl.get_mut(r) {
+                for v in row.iter_mut().take(m) {
+                    *v = 0.0;
+                }
+                wr(row, r, -sigma);
+            }
         }
         // Phase 1 reduced costs: d_j = 0 − Σ_r T[r][j] (all basics artificial, cost 1).
         for j in 0..n {
             let mut s = 0.0;
             for r in 0..m {
-                s += self.ts[r][j];
+                s += rd2(&self.ts, r, j);
             }
-            self.ds[j] = -s;
+            wr(&mut self.ds, j, -s);
         }
         for k in 0..m {
             let mut s = 0.0;
             for r in 0..m {
-                s += self.tl[r][k];
+                s += rd2(&self.tl, r, k);
             }
-            self.dl[k] = -s;
+            wr(&mut self.dl, k, -s);
         }
         let cap = 50 * (m + n + 10) as u32;
         match self.iterate(true, cap) {
@@ -398,8 +454,8 @@ impl<const M: usize, const N: usize> Lp<M, N> {
         }
         let mut infeas = 0.0;
         for r in 0..m {
-            if self.basis[r] == usize::MAX {
-                infeas += self.art[r];
+            if self.basis_of(r) == usize::MAX {
+                infeas += rd(&self.art, r);
             }
         }
         if infeas > FEAS_TOL * (1.0 + self.scale()) {
@@ -407,23 +463,23 @@ impl<const M: usize, const N: usize> Lp<M, N> {
         }
         // Phase 2: remaining artificials fixed at 0; reduced costs for c.
         for r in 0..m {
-            if self.basis[r] == usize::MAX {
-                self.art[r] = 0.0;
+            if self.basis_of(r) == usize::MAX {
+                wr(&mut self.art, r, 0.0);
             }
         }
         for j in 0..n + m {
-            let cj = if j < n { self.c[j] } else { 0.0 };
+            let cj = if j < n { rd(&self.c, j) } else { 0.0 };
             let mut s = 0.0;
             for r in 0..m {
-                let b = self.basis[r];
+                let b = self.basis_of(r);
                 if b != usize::MAX && b < n {
-                    s += self.c[b] * self.col(r, j);
+                    s += rd(&self.c, b) * self.col(r, j);
                 }
             }
             if j < n {
-                self.ds[j] = cj - s;
+                wr(&mut self.ds, j, cj - s);
             } else {
-                self.dl[j - n] = cj - s;
+                wr(&mut self.dl, j - n, cj - s);
             }
         }
         let left = cap.saturating_sub(self.iterations).max(cap / 2);
@@ -431,24 +487,20 @@ impl<const M: usize, const N: usize> Lp<M, N> {
         if st == LpStatus::Optimal {
             // Clean tiny bound violations from round-off.
             for j in 0..n {
-                let v = self.xs[j].max(self.lo[j]).min(self.hi[j]);
-                self.xs[j] = v;
+                let v = rd(&self.xs, j).max(rd(&self.lo, j)).min(rd(&self.hi, j));
+                wr(&mut self.xs, j, v);
             }
         }
         st
     }
 
     fn scale(&self) -> f64 {
+        let (m, n) = self.dims();
         let mut s: f64 = 0.0;
-        for r in 0..self.m {
-            for v in [self.rlo[r], self.rhi[r]] {
-                if v.is_finite() {
-                    s = s.max(v.abs());
-                }
-            }
-        }
-        for j in 0..self.n {
-            for v in [self.lo[j], self.hi[j]] {
+        let rows = self.rlo.iter().zip(&self.rhi).take(m);
+        let vars = self.lo.iter().zip(&self.hi).take(n);
+        for (&lo, &hi) in rows.chain(vars) {
+            for v in [lo, hi] {
                 if v.is_finite() {
                     s = s.max(v.abs());
                 }
@@ -459,7 +511,7 @@ impl<const M: usize, const N: usize> Lp<M, N> {
 
     /// Simplex iterations until optimal / unbounded / the cap.
     fn iterate(&mut self, phase1: bool, cap: u32) -> LpStatus {
-        let (m, n) = (self.m, self.n);
+        let (m, n) = self.dims();
         let mut bland = false;
         let mut degenerate_run = 0u32;
         let mut done = 0u32;
@@ -530,11 +582,8 @@ impl<const M: usize, const N: usize> Lp<M, N> {
                     (((hi - v) / -alpha).max(0.0), true)
                 };
                 // Order for Bland: artificials first (by row), then variables by index.
-                let key = if self.basis[r] == usize::MAX {
-                    r
-                } else {
-                    m + self.basis[r]
-                };
+                let b = self.basis_of(r);
+                let key = if b == usize::MAX { r } else { m + b };
                 let better = if lim < theta - 1e-12 {
                     true
                 } else if lim <= theta + 1e-12 && leave_row != usize::MAX {
@@ -569,32 +618,34 @@ impl<const M: usize, const N: usize> Lp<M, N> {
             }
             // Update values.
             let step = dir * theta;
-            *self.value_mut(enter) += step;
+            self.add_value(enter, step);
             for r in 0..m {
                 let t = self.col(r, enter);
                 if t == 0.0 {
                     continue;
                 }
-                let b = self.basis[r];
+                let b = self.basis_of(r);
                 if b == usize::MAX {
-                    self.art[r] -= step * t;
+                    if let Some(a) = self.art.get_mut(r) {
+                        *a -= step * t;
+                    }
                 } else {
-                    *self.value_mut(b) -= step * t;
+                    self.add_value(b, -(step * t));
                 }
             }
             if leave_row == usize::MAX {
                 // Bound flip: snap to the bound exactly.
-                *self.value_mut(enter) = if dir > 0.0 { ehi } else { elo };
+                self.set_value(enter, if dir > 0.0 { ehi } else { elo });
                 continue;
             }
             // Snap the leaving variable onto the bound it hit, then pivot.
             let r = leave_row;
-            let lb = self.basis[r];
+            let lb = self.basis_of(r);
             if lb == usize::MAX {
-                self.art[r] = 0.0;
+                wr(&mut self.art, r, 0.0);
             } else {
                 let (lo, hi) = self.bounds(lb);
-                *self.value_mut(lb) = if leave_to_upper { hi } else { lo };
+                self.set_value(lb, if leave_to_upper { hi } else { lo });
                 self.set_pos(lb, usize::MAX);
             }
             self.pivot(r, enter);
@@ -603,14 +654,18 @@ impl<const M: usize, const N: usize> Lp<M, N> {
 
     /// Pivot on tableau element (r, j): j becomes basic in row r.
     fn pivot(&mut self, r: usize, j: usize) {
-        let (m, n) = (self.m, self.n);
+        let (m, n) = self.dims();
         let p = self.col(r, j);
         let inv = 1.0 / p;
-        for k in 0..n {
-            self.ts[r][k] *= inv;
+        if let Some(row) = self.ts.get_mut(r) {
+            for v in row.iter_mut().take(n) {
+                *v *= inv;
+            }
         }
-        for k in 0..m {
-            self.tl[r][k] *= inv;
+        if let Some(row) = self.tl.get_mut(r) {
+            for v in row.iter_mut().take(m) {
+                *v *= inv;
+            }
         }
         for i in 0..m {
             if i == r {
@@ -621,16 +676,22 @@ impl<const M: usize, const N: usize> Lp<M, N> {
                 continue;
             }
             for k in 0..n {
-                self.ts[i][k] -= f * self.ts[r][k];
+                let v = rd2(&self.ts, r, k);
+                if let Some(x) = self.ts.get_mut(i).and_then(|row| row.get_mut(k)) {
+                    *x -= f * v;
+                }
             }
             for k in 0..m {
-                self.tl[i][k] -= f * self.tl[r][k];
+                let v = rd2(&self.tl, r, k);
+                if let Some(x) = self.tl.get_mut(i).and_then(|row| row.get_mut(k)) {
+                    *x -= f * v;
+                }
             }
             // exact zero in the pivot column
             if j < n {
-                self.ts[i][j] = 0.0;
+                wr2(&mut self.ts, i, j, 0.0);
             } else {
-                self.tl[i][j - n] = 0.0;
+                wr2(&mut self.tl, i, j - n, 0.0);
             }
         }
         // Reduced costs: d −= d_j · (new row r). Valid in Phase 1 too: the cost
@@ -638,18 +699,55 @@ impl<const M: usize, const N: usize> Lp<M, N> {
         let fj = self.red_cost(j);
         if fj != 0.0 {
             for k in 0..n {
-                self.ds[k] -= fj * self.ts[r][k];
+                let v = rd2(&self.ts, r, k);
+                if let Some(d) = self.ds.get_mut(k) {
+                    *d -= fj * v;
+                }
             }
             for k in 0..m {
-                self.dl[k] -= fj * self.tl[r][k];
+                let v = rd2(&self.tl, r, k);
+                if let Some(d) = self.dl.get_mut(k) {
+                    *d -= fj * v;
+                }
             }
         }
         if j < n {
-            self.ds[j] = 0.0;
+            wr(&mut self.ds, j, 0.0);
         } else {
-            self.dl[j - n] = 0.0;
+            wr(&mut self.dl, j - n, 0.0);
         }
-        self.basis[r] = j;
+        if let Some(b) = self.basis.get_mut(r) {
+            *b = j;
+        }
         self.set_pos(j, r);
     }
 }
+
+/// `a[i]`, or 0 past the end (see the variable helpers).
+#[inline]
+fn rd(a: &[f64], i: usize) -> f64 {
+    a.get(i).copied().unwrap_or(0.0)
+}
+
+/// `a[r][j]`, or 0 past the ends.
+#[inline]
+fn rd2<const K: usize>(a: &[[f64; K]], r: usize, j: usize) -> f64 {
+    a.get(r).map_or(0.0, |row| rd(row, j))
+}
+
+/// `a[i] = v`, dropped past the end.
+#[inline]
+fn wr(a: &mut [f64], i: usize, v: f64) {
+    if let Some(x) = a.get_mut(i) {
+        *x = v;
+    }
+}
+
+/// `a[r][j] = v`, dropped past the ends.
+#[inline]
+fn wr2<const K: usize>(a: &mut [[f64; K]], r: usize, j: usize, v: f64) {
+    if let Some(x) = a.get_mut(r).and_then(|row| row.get_mut(j)) {
+        *x = v;
+    }
+}
+
