@@ -22,6 +22,12 @@ cargo test -q --release -p mtr-tests --test firmware_expected
 cargo test -q --release -p mtr-tests --test planner_firmware
 
 (cd firmware && cargo build --release)
+# No panic path on the Cortex-M4F: firmware/examples/no_panic.rs calls every
+# public runtime entry point on opaque inputs with a panic handler that
+# calls a function defined nowhere, so it links only if no panic survives.
+(cd firmware && cargo build --release -q --example no_panic) \
+  || { echo "error: a panic path is reachable in the runtime (firmware/examples/no_panic.rs does not link)"; exit 1; }
+echo "no panic path: firmware/examples/no_panic.rs links"
 elf=firmware/target/thumbv7em-none-eabihf/release/mtr-firmware-check
 
 # Runtime code size: a probe calling every runtime entry point once vs. the

@@ -2,7 +2,9 @@
 # WebAssembly and the viewer:
 #  1. build the C ABI for wasm32-unknown-unknown and the viewer's files
 #     (bash web/build.sh) and print the .wasm size, raw and after
-#     `wasm-opt -Oz` (binaryen);
+#     `wasm-opt -Oz` (binaryen); check it imports nothing, and that the
+#     same build with the prove-no-panic feature (a panic handler that calls
+#     a function defined nowhere) imports nothing either: no panic path;
 #  2. determinism across x86-64, wasm32 and Cortex-M4F: the golden scenario
 #     (mtr_runtime::scenario) run by the WebAssembly build under node, both
 #     raw and wasm-opt'd, prints poses byte-identical to the native runtime
@@ -41,6 +43,15 @@ wasm-opt -Oz --enable-bulk-memory --enable-sign-ext --enable-nontrapping-float-t
 echo "   mtr_capi.wasm: $(stat -c %s "$wasm") bytes raw, $(stat -c %s "$out/mtr_capi.opt.wasm") bytes after wasm-opt -Oz (goal: 65536)"
 imports=$(node -e 'const m=new WebAssembly.Module(require("fs").readFileSync(process.argv[1])); console.log(WebAssembly.Module.imports(m).length)' "$wasm")
 [ "$imports" = 0 ] || { echo "error: the .wasm imports $imports functions (it must need nothing from its host)"; exit 1; }
+# No panic path: the same build with a panic handler that calls a function
+# defined nowhere (feature prove-no-panic) must still import nothing, so no
+# entry point of the C ABI, the runtime or the loader can reach a panic.
+cargo build -q -p mtr-capi --target wasm32-unknown-unknown --profile wasm --no-default-features \
+  --features prove-no-panic --target-dir target/prove-no-panic
+proof=target/prove-no-panic/wasm32-unknown-unknown/wasm/mtr_capi.wasm
+imports=$(node -e 'const m=new WebAssembly.Module(require("fs").readFileSync(process.argv[1])); console.log(WebAssembly.Module.imports(m).map(i=>i.name).join(" "))' "$proof")
+[ -z "$imports" ] || { echo "error: a panic path is reachable in the WebAssembly build (it imports: $imports)"; exit 1; }
+echo "   no panic path: the build whose panic handler calls a missing function imports nothing"
 
 echo "-- determinism: x86-64 (native) = wasm32 (node, raw and wasm-opt'd) = Cortex-M4F (firmware digest)"
 for m in tests/golden/bars.mtr firmware/data/map.mtr; do

@@ -53,7 +53,7 @@ pub use types::*;
 /// point can reach it: every one checks its input and returns an error code.
 /// Should one ever be reached anyway, it stops (a trap on wasm32, a
 /// permanent loop elsewhere) rather than return into C with broken state.
-#[cfg(all(not(feature = "std"), not(test)))]
+#[cfg(all(not(feature = "std"), not(feature = "prove-no-panic"), not(test)))]
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
     #[cfg(target_arch = "wasm32")]
@@ -62,6 +62,20 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
     loop {
         core::hint::spin_loop();
     }
+}
+
+/// The handler of the `prove-no-panic` build (see `Cargo.toml`): it calls
+/// a function that exists nowhere, so it must be unreachable for the build
+/// to link (or, on wasm32, to import nothing).
+#[cfg(all(not(feature = "std"), feature = "prove-no-panic", not(test)))]
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    unsafe extern "C" {
+        /// Defined nowhere: referenced only if a panic can happen.
+        fn mtr_capi_can_panic() -> !;
+    }
+    // SAFETY: unreachable — the proof is that nothing references it.
+    unsafe { mtr_capi_can_panic() }
 }
 
 /// The version of this ABI; bumped on any change to a signature, a struct

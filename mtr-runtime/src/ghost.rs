@@ -70,7 +70,10 @@ pub fn place_ghosts(
     };
     let w = map.width() as i32;
     let h = map.height() as i32;
-    let (ax, ay) = ((ac % map.width()) as i32, (ac / map.width()) as i32);
+    let (Some(ax), Some(ay)) = (ac.checked_rem(map.width()), ac.checked_div(map.width())) else {
+        return 0;
+    };
+    let (ax, ay) = (ax as i32, ay as i32);
     let mut n = 0;
     for r in 0..=radius.clamp(0, MAX_RADIUS) {
         // Ring of Chebyshev radius r: (2r+1)² − (2r−1)² cells, in a fixed order.

@@ -375,7 +375,11 @@ impl<const M: usize, const N: usize> Lp<M, N> {
     fn basic(&self, r: usize, phase1: bool) -> (f64, f64, f64) {
         let b = self.basis_of(r);
         if b == usize::MAX {
-            (rd(&self.art, r), 0.0, if phase1 { f64::INFINITY } else { 0.0 })
+            (
+                rd(&self.art, r),
+                0.0,
+                if phase1 { f64::INFINITY } else { 0.0 },
+            )
         } else {
             let (lo, hi) = self.bounds(b);
             (self.value(b), lo, hi)
@@ -750,4 +754,3 @@ fn wr2<const K: usize>(a: &mut [[f64; K]], r: usize, j: usize, v: f64) {
         *x = v;
     }
 }
-

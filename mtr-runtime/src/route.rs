@@ -137,7 +137,7 @@ impl Router {
         while i > 0 {
             let p = (i - 1) / 2;
             if self.heap_less(i, p) {
-                self.heap.swap(i, p);
+                self.heap_swap(i, p);
                 i = p;
             } else {
                 break;
@@ -151,7 +151,7 @@ impl Router {
         }
         let top = self.heap.first()?.2;
         self.heap_len -= 1;
-        self.heap.swap(0, self.heap_len.min(ROUTE_NODES - 1));
+        self.heap_swap(0, self.heap_len);
         let mut i = 0;
         loop {
             let (l, r) = (2 * i + 1, 2 * i + 2);
@@ -165,10 +165,22 @@ impl Router {
             if m == i {
                 break;
             }
-            self.heap.swap(i, m);
+            self.heap_swap(i, m);
             i = m;
         }
         Some(top)
+    }
+
+    /// Swaps heap entries `a` and `b` (nothing when either is out of range).
+    fn heap_swap(&mut self, a: usize, b: usize) {
+        if let (Some(&x), Some(&y)) = (self.heap.get(a), self.heap.get(b)) {
+            if let Some(p) = self.heap.get_mut(a) {
+                *p = y;
+            }
+            if let Some(p) = self.heap.get_mut(b) {
+                *p = x;
+            }
+        }
     }
 
     /// Heap entry `a` orders before entry `b` (false when out of range).
@@ -236,7 +248,12 @@ impl Router {
                 best = k;
                 break;
             }
-            let (cx, cy) = ((node.cell as i64) % w, (node.cell as i64) / w);
+            let (Some(cx), Some(cy)) = (
+                (node.cell as i64).checked_rem(w),
+                (node.cell as i64).checked_div(w),
+            ) else {
+                continue;
+            };
             for (dx, dy) in [
                 (1i64, 0i64),
                 (-1, 0),

@@ -504,7 +504,11 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 }
                 let want = missing.min(room);
                 let r = ghost_radius(&self.map, self.st.last_spread);
-                let (vis, rest) = self.w.pos.split_at_mut(n.min(self.w.cap));
+                let (vis, rest) = self
+                    .w
+                    .pos
+                    .split_at_mut_checked(n.min(self.w.cap))
+                    .unwrap_or((&mut [], &mut []));
                 let slots = rest.get_mut(..want).unwrap_or(&mut []);
                 let placed = place_ghosts(
                     &self.map,
@@ -533,7 +537,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         let out = self
             .w
             .cells
-            .chunks_exact_mut(self.w.hs)
+            .chunks_exact_mut(self.w.hs.max(1))
             .zip(self.w.next_pos.iter_mut());
         for ((&p0, &v0), (cells, next)) in targets.zip(out).take(self.st.n) {
             let (mut p, mut v) = (p0, v0);
@@ -554,22 +558,22 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         // Votes over the targets' current cells, in a small fixed table.
         let mut votes = [(u32::MAX, 0u32, 0.0f32); 32];
         let mut nv = 0;
-        for k in 0..self.st.n {
-            let Some(c) = self.map.cell_at(self.w.pos[k]) else {
+        for &p in self.w.pos.iter().take(self.st.n) {
+            let Some(c) = self.map.cell_at(p) else {
                 continue;
             };
             for e in self.map.entries(c) {
-                if let Some(v) = votes[..nv].iter_mut().find(|v| v.0 == e.mtr) {
+                if let Some(v) = votes.iter_mut().take(nv).find(|v| v.0 == e.mtr) {
                     v.1 += 1;
                     v.2 += 0.5 * (e.s + e.t);
-                } else if nv < votes.len() {
-                    votes[nv] = (e.mtr, 1, 0.5 * (e.s + e.t));
+                } else if let Some(v) = votes.get_mut(nv) {
+                    *v = (e.mtr, 1, 0.5 * (e.s + e.t));
                     nv += 1;
                 }
             }
         }
         let mut best: Option<(u32, u32, f32)> = None;
-        for v in &votes[..nv] {
+        for v in votes.iter().take(nv) {
             if best.is_none_or(|b| v.1 > b.1 || (v.1 == b.1 && v.0 < b.0)) {
                 best = Some(*v);
             }
@@ -662,8 +666,12 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                     }
                 }
             }
-            if best.0.is_finite() && len_a > 0.0 && len_b > 0.0 {
-                self.st.neigh[self.st.n_neigh] = Neighbour {
+            if best.0.is_finite()
+                && len_a > 0.0
+                && len_b > 0.0
+                && let Some(slot) = self.st.neigh.get_mut(self.st.n_neigh)
+            {
+                *slot = Neighbour {
                     mtr: m2,
                     a: (best.1 / len_a).clamp(0.0, 1.0),
                     b: (best.2 / len_b).clamp(0.0, 1.0),
@@ -682,18 +690,22 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     fn choose_slots(&mut self, mut score: [u32; MAX_NEIGHBOURS]) -> [usize; SLOTS] {
         self.st.n_slots = 1;
         let mut of = [MAX_NEIGHBOURS; SLOTS];
-        for _ in 1..SLOTS {
-            let mut best: Option<usize> = None;
-            for j in 0..self.st.n_neigh {
-                if score[j] > 0 && best.is_none_or(|b| score[j] > score[b]) {
-                    best = Some(j);
+        for slot in 1..SLOTS {
+            let mut best: Option<(usize, u32)> = None;
+            for (j, &sj) in score.iter().enumerate().take(self.st.n_neigh) {
+                if sj > 0 && best.is_none_or(|(_, sb)| sj > sb) {
+                    best = Some((j, sj));
                 }
             }
-            let Some(b) = best else { break };
-            score[b] = 0;
-            self.st.slot_mtr[self.st.n_slots] = self.st.neigh[b].mtr;
-            of[self.st.n_slots] = b;
-            self.st.n_slots += 1;
+            let Some((b, _)) = best else { break };
+            let (Some(sb), Some(nb)) = (score.get_mut(b), self.st.neigh.get(b)) else {
+                break;
+            };
+            *sb = 0;
+            if let (Some(m), Some(o)) = (self.st.slot_mtr.get_mut(slot), of.get_mut(slot)) {
+                (*m, *o) = (nb.mtr, b);
+            }
+            self.st.n_slots = slot + 1;
         }
         of
     }
@@ -701,7 +713,9 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// Slot `c`'s path linearised at the foot of `c0` (see
     /// [`Core::lookup_intervals`]), and its counts cleared.
     fn linearise(&mut self, c: usize, c0: [f32; 2]) {
-        let m = self.st.slot_mtr[c];
+        let Some(&m) = self.st.slot_mtr.get(c) else {
+            return;
+        };
         let len = self.map.path_length(m);
         let f = self.map.path_param(m, c0);
         let p = self.map.path_point(m, f);
@@ -719,14 +733,18 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         } else {
             [1.0, 0.0]
         };
-        self.st.lin[c] = Lin {
-            f,
-            p,
-            tau,
-            len: if len > 0.0 { len } else { 1.0 },
-        };
+        if let Some(l) = self.st.lin.get_mut(c) {
+            *l = Lin {
+                f,
+                p,
+                tau,
+                len: if len > 0.0 { len } else { 1.0 },
+            };
+        }
         let h = self.st.h;
-        self.st.cnt[c][..h].fill(0);
+        if let Some(row) = self.st.cnt.get_mut(c) {
+            row.iter_mut().take(h).for_each(|v| *v = 0);
+        }
     }
 
     /// Slot 0's interval of target `k` at step `i` from entry `e` of
@@ -756,7 +774,9 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// the target in `cnt0` (slot 0's count at step `i`) the first time.
     #[inline]
     fn set_iv0(w: &mut Work, cnt0: &mut u16, k: usize, i: usize, v: [f32; 2]) {
-        let slot = &mut w.iv0[i * w.cap + k];
+        let Some(slot) = w.iv0.get_mut(i * w.cap + k) else {
+            return;
+        };
         if slot[0] > slot[1] {
             *cnt0 += 1;
         }
@@ -794,15 +814,15 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// If the clip empties the interval (a bad linearisation on a bent
     /// path) the unclipped interval is kept. O(1) per entry.
     fn lookup_intervals(&mut self, mtr: u32) {
-        let (n, h) = (self.st.n, self.st.h);
+        let (n, h) = (self.st.n, self.st.h.min(H));
         self.st.ivs_at = 0;
         if self.st.cfg.standoff {
             self.group_stats();
         }
         let mut c0 = [0.0f32; 2];
-        for k in 0..n {
-            c0[0] += self.w.pos[k][0] / n as f32;
-            c0[1] += self.w.pos[k][1] / n as f32;
+        for p in self.w.pos.iter().take(n) {
+            c0[0] += p[0] / n as f32;
+            c0[1] += p[1] / n as f32;
         }
         self.st.slot_mtr[0] = mtr;
         self.linearise(0, c0);
@@ -813,8 +833,11 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         self.st.group_tau = self.st.lin[0].tau;
         let probe = [h / 2, h - 1];
         let nn = self.st.n_neigh;
-        let last = self.st.neigh[..nn]
+        let last = self
+            .st
+            .neigh
             .iter()
+            .take(nn)
             .map(|nb| nb.mtr)
             .fold(mtr, u32::max);
         let mut score = [0u32; MAX_NEIGHBOURS];
@@ -843,15 +866,21 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                     if e.mtr > last {
                         break;
                     }
-                    if e.mtr == mtr && !again {
-                        let (l0, c0, at) = (&st.lin[0], &mut st.cnt[0][i], (k, i, cell));
-                        Self::put_slot0(&map, l0, r_far, w, c0, at, &mut q, e);
+                    if e.mtr == mtr
+                        && !again
+                        && let Some(c0) = st.cnt[0].get_mut(i)
+                    {
+                        let at = (k, i, cell);
+                        Self::put_slot0(&map, &st.lin[0], r_far, w, c0, at, &mut q, e);
                     }
-                    if let Some(j) = st.neigh[..nn].iter().position(|nb| nb.mtr == e.mtr) {
-                        score[j] += 1;
+                    let nb = st.neigh.iter().take(nn).position(|nb| nb.mtr == e.mtr);
+                    if let Some(j) = nb
+                        && let (Some(sc), Some(tg)) = (score.get_mut(j), targets[p].get_mut(j))
+                    {
+                        *sc += 1;
                         if seen & (1 << j) == 0 {
                             seen |= 1 << j;
-                            targets[p][j] += 1;
+                            *tg += 1;
                             if let Some(cv) = cover.as_deref_mut() {
                                 cv.add_probe(p, j, e.s, e.t);
                             }
@@ -866,12 +895,15 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         }
         let of = self.choose_slots(score);
         let ns = self.st.n_slots;
-        for c in 1..ns {
+        for (c, &nb) in of.iter().enumerate().take(ns).skip(1) {
             self.linearise(c, c0);
             for (p, &i) in probe.iter().enumerate() {
-                self.st.cnt[c][i] = targets[p][of[c]];
+                let got = targets[p].get(nb).copied().unwrap_or(0);
+                if let Some(v) = self.st.cnt.get_mut(c).and_then(|row| row.get_mut(i)) {
+                    *v = got;
+                }
                 if let Some(cv) = self.st.scratch.cover_mut() {
-                    cv.take_probe(p, of[c], c, i);
+                    cv.take_probe(p, nb, c, i);
                 }
             }
         }
@@ -881,15 +913,15 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             if let Some(m) = self.w.sw.get_mut(k) {
                 *m = [0; 2];
             }
-            for c in 1..ns {
+            for (c, &nb) in of.iter().enumerate().take(ns).skip(1) {
                 for (p, &i) in probe.iter().enumerate() {
-                    if nbs[p] & (1 << of[c]) != 0 {
+                    if nbs[p] & (1u32.checked_shl(nb as u32).unwrap_or(0)) != 0 {
                         self.w.set_has(k, c, i);
                     }
                 }
             }
         }
-        let last = self.st.slot_mtr[..ns].iter().copied().max().unwrap_or(0);
+        let last = self.st.slot_mtr.iter().take(ns).copied().max().unwrap_or(0);
         let (map, st, w) = (self.map, &mut *self.st, &mut self.w);
         let (mut cells, mut cover) = match st.scratch.lookup_mut() {
             Some(l) => (Some(&mut l.cells), l.weighs.then_some(&mut l.cover)),
@@ -926,8 +958,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                         if e.mtr > last {
                             break;
                         }
-                        for c in 0..ns {
-                            if st.slot_mtr[c] == e.mtr {
+                        for (c, &sm) in st.slot_mtr.iter().enumerate().take(ns) {
+                            if sm == e.mtr {
                                 if c == 0 {
                                     if q[0].is_nan() {
                                         q = map.cell_center(cell);
@@ -938,7 +970,9 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                                 } else if has & (1 << c) == 0 {
                                     // One count per target, as for slot 0.
                                     has |= 1 << c;
-                                    read_ends[c] = (e.s, e.t);
+                                    if let Some(end) = read_ends.get_mut(c) {
+                                        *end = (e.s, e.t);
+                                    }
                                 }
                             }
                         }
@@ -948,17 +982,22 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                     }
                     (read_has, read_v0) = (has, v0);
                 }
-                if read_has & 1 != 0 {
-                    Self::set_iv0(w, &mut st.cnt[0][i], k, i, read_v0);
+                if read_has & 1 != 0
+                    && let Some(c0) = st.cnt[0].get_mut(i)
+                {
+                    Self::set_iv0(w, c0, k, i, read_v0);
                 }
                 let mut bits = read_has & !1;
                 while bits != 0 {
                     let c = bits.trailing_zeros() as usize;
                     bits &= bits - 1;
-                    st.cnt[c][i] += 1;
+                    if let Some(v) = st.cnt.get_mut(c).and_then(|row| row.get_mut(i)) {
+                        *v += 1;
+                    }
                     w.set_has(k, c, i);
-                    if let Some(cv) = cover.as_deref_mut() {
-                        let (s, t) = read_ends[c];
+                    if let Some(cv) = cover.as_deref_mut()
+                        && let Some(&(s, t)) = read_ends.get(c)
+                    {
                         cv.add(c, i, s, t);
                     }
                 }
@@ -977,7 +1016,9 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                     let q = self.map.cell_center(cell);
                     // Kept for the second pass (`ivs` is free until the
                     // switch slots' lookups).
-                    self.w.ivs[k] = q;
+                    if let Some(v) = self.w.ivs.get_mut(k) {
+                        *v = q;
+                    }
                     sx += q[0];
                     sy += q[1];
                     m += 1;
@@ -990,7 +1031,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 for k in 0..self.st.n {
                     let cell = self.w.cell(k, i);
                     if cell != u32::MAX {
-                        let q = self.w.ivs[k];
+                        let q = self.w.ivs.get(k).copied().unwrap_or(c);
                         let (dx, dy) = (q[0] - c[0], q[1] - c[1]);
                         xx += dx * dx;
                         xy += dx * dy;
@@ -1006,13 +1047,17 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                     n: m,
                 };
             }
-            self.st.grp[i] = g;
+            if let Some(v) = self.st.grp.get_mut(i) {
+                *v = g;
+            }
         }
     }
 
     /// The stand-off weight for slot `c` at step `i`.
     fn standoff(&self, c: usize, i: usize) -> Standoff {
-        Standoff::new(self.st.lin[c], self.st.grp[i], self.st.tan_half)
+        let lin = self.st.lin.get(c).copied().unwrap_or(LIN0);
+        let grp = self.st.grp.get(i).copied().unwrap_or(GROUP0);
+        Standoff::new(lin, grp, self.st.tan_half)
     }
 
     /// Greedy sub-interval choice for slot `c` over steps `from..h`,
@@ -1074,8 +1119,10 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             };
             match best_subinterval(iv, win, prev, so, &mut self.st.bins) {
                 Some((lo, hi, cnt, sub)) => {
-                    if c == 0 {
-                        self.st.sub[i] = sub;
+                    if c == 0
+                        && let Some(v) = self.st.sub.get_mut(i)
+                    {
+                        *v = sub;
                     }
                     r = (lo, hi);
                     score += cnt;
@@ -1190,8 +1237,9 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     #[inline(never)]
     fn fill_slot_step(&mut self, c: usize, i: usize) {
         let (map, st, w) = (self.map, &mut *self.st, &mut self.w);
-        let m = st.slot_mtr[c];
-        let lin = st.lin[c];
+        let (Some(&m), Some(&lin)) = (st.slot_mtr.get(c), st.lin.get(c)) else {
+            return;
+        };
         let rf = st.cfg.view.r_far;
         // Holding this slot's previous step: a target predicted in the
         // same cell keeps its interval (the same entries, clipped alike).
@@ -1241,11 +1289,9 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         // Switch plans.
         let mut best_switch: Option<(usize, u32, Neighbour)> = None;
         for c in 1..self.st.n_slots {
-            let Some(nb) = self.st.neigh[..self.st.n_neigh]
-                .iter()
-                .copied()
-                .find(|nb| nb.mtr == self.st.slot_mtr[c])
-            else {
+            let m = self.st.slot_mtr.get(c).copied();
+            let neigh = self.st.neigh.iter().take(self.st.n_neigh);
+            let Some(nb) = neigh.copied().find(|nb| Some(nb.mtr) == m) else {
                 continue;
             };
             let travel = (nb.a - x0).abs();
@@ -1261,11 +1307,10 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             };
             // Bound: a switch plan sees at most every target with an
             // interval, per step; skip it when that cannot beat staying.
-            let ub: u32 = self.st.cnt[0][..arrive]
-                .iter()
-                .chain(&self.st.cnt[c][arrive..self.st.h])
-                .map(|&v| u32::from(v))
-                .sum();
+            let stay = self.st.cnt[0].iter().take(arrive);
+            let cnt_c = self.st.cnt.get(c).map_or(&[][..], |row| &row[..]);
+            let after = cnt_c.iter().take(self.st.h).skip(arrive);
+            let ub: u32 = stay.chain(after).map(|&v| u32::from(v)).sum();
             // The plan must beat staying and the best switch so far.
             let need = best_switch.map_or(score0 + 1, |b| b.1.max(score0 + 1));
             if ub <= need {
@@ -1327,7 +1372,12 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             self.st.plan_len = 0;
             if self.st.n > 0 && score0 == 0 {
                 if let Some((g, s)) = self.best_mtr_for_targets() {
-                    let known = (0..self.st.n_slots).any(|c| self.st.slot_mtr[c] == g);
+                    let known = self
+                        .st
+                        .slot_mtr
+                        .iter()
+                        .take(self.st.n_slots)
+                        .any(|&m| m == g);
                     if !known {
                         // Lost: the group is seen from an MTR we are not near.
                         self.st.mode = Mode::Approach(Some((g, s)));
@@ -1360,12 +1410,17 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         // its foot; when that is small (standing group), toward the last
         // chosen sub-interval; a flip needs a clear signal (hysteresis).
         let mut gv = [0.0f32; 2];
-        for k in 0..self.st.n {
-            gv[0] += self.w.vel[k][0] / self.st.n as f32;
-            gv[1] += self.w.vel[k][1] / self.st.n as f32;
+        for v in self.w.vel.iter().take(self.st.n) {
+            gv[0] += v[0] / self.st.n as f32;
+            gv[1] += v[1] / self.st.n as f32;
         }
         let along = gv[0] * self.st.group_tau[0] + gv[1] * self.st.group_tau[1];
-        let last = self.st.sub[k0 - 1];
+        let last = self
+            .st
+            .sub
+            .get(k0.wrapping_sub(1))
+            .copied()
+            .unwrap_or((x0, x0));
         let toward = 0.5 * (last.0 + last.1) - x0;
         let thresh = 0.1 * self.st.cfg.target_speed;
         let dir = if along > thresh {
@@ -1398,6 +1453,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// chain stays feasible with the cut (checked exactly by the O(h) pass);
     /// otherwise the full sub-intervals are kept.
     fn keep_margin(&mut self, x0: f32, k: usize, d: f32, dir: Direction) {
+        let k = k.min(H);
         for i in 0..k {
             let (s, t) = self.st.sub[i];
             let cut = 0.25 * (t - s);
@@ -1434,7 +1490,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         {
             return false;
         }
-        let old = self.st.plan_len - 1; // steps left after shifting
+        let k = k.min(H);
+        let old = self.st.plan_len.min(H) - 1; // steps left after shifting
         let tol = 1e-6;
         let mut prev = x0;
         for i in 0..k {
@@ -1491,6 +1548,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// farther apart than the pass's 10⁻⁹ — the simplex, with its
     /// feasibility tolerance, solves it ([`Core::solve_lp`]).
     fn solve(&mut self, mtr: u32, x0: f32, k: usize, d: f32, dir: Direction, status: &mut Status) {
+        let k = k.min(H);
         let st = &mut *self.st;
         for i in 0..k {
             let (s, t) = st.sub[i];
@@ -1515,6 +1573,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
 
     /// The plan's first `len` parameters are set: record it and its points.
     fn set_plan(&mut self, mtr: u32, len: usize, dir: Direction) {
+        let len = len.min(H);
         self.st.plan_len = len;
         self.st.plan_mtr = mtr;
         self.st.plan_dir = dir;
@@ -1540,6 +1599,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     ) {
         let (x0, d) = (x0 as f64, d as f64);
         let sign = if dir == Direction::Forward { -1.0 } else { 1.0 };
+        let (k, kc) = (k.min(H), kc.min(H));
         let mut kk = k;
         let mut solved = false;
         let st = &mut *self.st;
@@ -1573,7 +1633,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         } else {
             status.insert(Status::LP_FALLBACK);
             // At least one step; past the pass's prefix the camera stays.
-            kk = kc.max(1);
+            kk = kc.max(1).min(H);
             for i in 0..kk {
                 self.st.plan_x[i] = if i < kc {
                     self.st.chain_out[i] as f32

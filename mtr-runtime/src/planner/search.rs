@@ -206,28 +206,42 @@ impl SearchScratch {
         self.parent[..n].fill(NONE);
         let (mut head, mut tail) = (0usize, 0usize);
         for s in starts {
-            if (s as usize) < n && self.parent[s as usize] == NONE {
+            if (s as usize) < n
+                && let Some(ps) = self.parent.get_mut(s as usize)
+                && *ps == NONE
+            {
                 if s == goal {
                     return Some(goal);
                 }
-                self.parent[s as usize] = s as u16;
-                self.queue[tail] = s as u16;
-                tail += 1;
+                *ps = s as u16;
+                if let Some(q) = self.queue.get_mut(tail) {
+                    *q = s as u16;
+                    tail += 1;
+                }
             }
         }
         let mut found = false;
         while head < tail && !found {
-            let m = u32::from(self.queue[head]);
+            let Some(&m) = self.queue.get(head) else {
+                break;
+            };
+            let m = u32::from(m);
             head += 1;
             let parent = &mut self.parent;
             let queue = &mut self.queue;
             neighbours(m, &mut |m2| {
                 let i = m2 as usize;
-                if found || i >= n || parent[i] != NONE || tail >= n {
+                if found || i >= n || tail >= n {
                     return;
                 }
-                parent[i] = m as u16;
-                queue[tail] = m2 as u16;
+                let (Some(pi), Some(q)) = (parent.get_mut(i), queue.get_mut(tail)) else {
+                    return;
+                };
+                if *pi != NONE {
+                    return;
+                }
+                *pi = m as u16;
+                *q = m2 as u16;
                 tail += 1;
                 if m2 == goal {
                     found = true;
@@ -238,10 +252,11 @@ impl SearchScratch {
             return None;
         }
         // Walk back to the hop right after a start (a start is its own parent).
+        let parent_of = |k: u32| self.parent.get(k as usize).map(|&p| u32::from(p));
         let mut k = goal;
         for _ in 0..n {
-            let p = u32::from(self.parent[k as usize]);
-            if u32::from(self.parent[p as usize]) == p {
+            let p = parent_of(k)?;
+            if parent_of(p)? == p {
                 return Some(k);
             }
             k = p;
@@ -262,25 +277,40 @@ impl SearchScratch {
         self.parent[..n].fill(NONE);
         let (mut head, mut tail) = (0usize, 0usize);
         for s in starts {
-            if (s as usize) < n && self.parent[s as usize] == NONE {
-                self.parent[s as usize] = 0;
-                self.queue[tail] = s as u16;
-                tail += 1;
+            if (s as usize) < n
+                && let Some(ps) = self.parent.get_mut(s as usize)
+                && *ps == NONE
+            {
+                *ps = 0;
+                if let Some(q) = self.queue.get_mut(tail) {
+                    *q = s as u16;
+                    tail += 1;
+                }
             }
         }
         while head < tail {
-            let m = u32::from(self.queue[head]);
+            let Some(&m) = self.queue.get(head) else {
+                break;
+            };
+            let m = u32::from(m);
             head += 1;
-            let d = self.parent[m as usize].saturating_add(1).min(NONE - 1);
+            let dm = self.parent.get(m as usize).copied().unwrap_or(NONE);
+            let d = dm.saturating_add(1).min(NONE - 1);
             let parent = &mut self.parent;
             let queue = &mut self.queue;
             neighbours(m, &mut |m2| {
                 let i = m2 as usize;
-                if i >= n || parent[i] != NONE || tail >= n {
+                if i >= n || tail >= n {
                     return;
                 }
-                parent[i] = d;
-                queue[tail] = m2 as u16;
+                let (Some(pi), Some(q)) = (parent.get_mut(i), queue.get_mut(tail)) else {
+                    return;
+                };
+                if *pi != NONE {
+                    return;
+                }
+                *pi = d;
+                *q = m2 as u16;
                 tail += 1;
             });
         }
@@ -303,13 +333,15 @@ impl SearchScratch {
         let n = (n as usize).min(SEARCH_MTRS);
         let mut k = 0;
         for m in 0..n {
-            if set.contains(m as u32) {
-                self.queue[k] = m as u16;
+            if set.contains(m as u32)
+                && let Some(q) = self.queue.get_mut(k)
+            {
+                *q = m as u16;
                 k += 1;
             }
         }
-        for j in 0..k {
-            let m = u32::from(self.queue[j]);
+        for &m in self.queue.iter().take(k) {
+            let m = u32::from(m);
             neighbours(m, &mut |m2| {
                 if (m2 as usize) < n && !keep_out.contains(m2) {
                     set.insert(m2);

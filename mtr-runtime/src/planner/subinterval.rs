@@ -176,7 +176,9 @@ pub(crate) fn best_bin(
     let last = BINS as i32 - 1;
     let jlo = floor_in(wlo * b - 0.5, last).clamp(0, last) as usize;
     let jhi = ceil_in(whi * b - 0.5, last).clamp(0, last) as usize;
-    bins[jlo..=jhi + 1].fill(0);
+    if let Some(window) = bins.get_mut(jlo..=jhi + 1) {
+        window.fill(0);
+    }
     let mut any = false;
     for &[s, t] in iv {
         // `s.max(wlo)` and `t.min(whi)` as selects: the same for a NaN end
@@ -205,7 +207,7 @@ pub(crate) fn best_bin(
     // holds, a ceiling on every weighted score (the weight is at most 1).
     let mut run = 0;
     let mut top = 0;
-    for v in &mut bins[jlo..=jhi] {
+    for v in bins.get_mut(jlo..=jhi).unwrap_or(&mut []) {
         run += *v;
         *v = run;
         top = top.max(run);
@@ -234,7 +236,7 @@ pub(crate) fn best_bin(
         } else {
             right += 1;
         }
-        let run = bins[j];
+        let run = bins.get(j).copied().unwrap_or(0);
         if run <= 0 {
             continue;
         }
