@@ -29,7 +29,8 @@
 //! * [`sort_total`]: the values in `f32::total_cmp` order, as
 //!   `sort_unstable_by(f32::total_cmp)` leaves them (values that order
 //!   equal have the same bits, so every correct sort leaves the same
-//!   array), by heapsort: a few hundred bytes of code where the library's
+//!   array), by insertion sort up to 16 values and heapsort above: a few
+//!   hundred bytes of code where the library's
 //!   sort is about 6.5 KB in the WebAssembly build, no panic path, and
 //!   O(n log n) with no allocation. The planner sorts its targets' bearings
 //!   with it once a frame.
@@ -140,6 +141,22 @@ fn total_key(x: f32) -> i32 {
 /// Sorts `a` into `f32::total_cmp` order (see the module overview).
 pub fn sort_total(a: &mut [f32]) {
     let n = a.len();
+    if n <= 16 {
+        // Few values (a small group's bearings): insertion sort.
+        for i in 1..n {
+            let Some(&x) = a.get(i) else { return };
+            let k = total_key(x);
+            let mut j = i;
+            while let Some(&y) = a.get(j.wrapping_sub(1))
+                && total_key(y) > k
+            {
+                put(a, j, y);
+                j -= 1;
+            }
+            put(a, j, x);
+        }
+        return;
+    }
     // Build a max-heap, then move its top behind the shrinking heap.
     for root in (0..n / 2).rev() {
         sift_down(a, root, n);

@@ -894,7 +894,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             }
         }
         let of = self.choose_slots(score);
-        let ns = self.st.n_slots;
+        let ns = self.st.n_slots.min(SLOTS);
         for (c, &nb) in of.iter().enumerate().take(ns).skip(1) {
             self.linearise(c, c0);
             for (p, &i) in probe.iter().enumerate() {
@@ -958,8 +958,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                         if e.mtr > last {
                             break;
                         }
-                        for (c, &sm) in st.slot_mtr.iter().enumerate().take(ns) {
-                            if sm == e.mtr {
+                        for c in 0..ns {
+                            if st.slot_mtr[c] == e.mtr {
                                 if c == 0 {
                                     if q[0].is_nan() {
                                         q = map.cell_center(cell);
@@ -970,9 +970,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                                 } else if has & (1 << c) == 0 {
                                     // One count per target, as for slot 0.
                                     has |= 1 << c;
-                                    if let Some(end) = read_ends.get_mut(c) {
-                                        *end = (e.s, e.t);
-                                    }
+                                    read_ends[c] = (e.s, e.t);
                                 }
                             }
                         }

@@ -176,9 +176,12 @@ pub(crate) fn best_bin(
     let last = BINS as i32 - 1;
     let jlo = floor_in(wlo * b - 0.5, last).clamp(0, last) as usize;
     let jhi = ceil_in(whi * b - 0.5, last).clamp(0, last) as usize;
-    if let Some(window) = bins.get_mut(jlo..=jhi + 1) {
-        window.fill(0);
-    }
+    // `jlo ≤ jhi ≤ BINS − 1` already (the window is not empty); said again
+    // where the compiler sees it, so the indices below are in the table by
+    // construction and no bound check (nor panic) is left.
+    let jhi = jhi.min(BINS - 1);
+    let jlo = jlo.min(jhi);
+    bins[jlo..=jhi + 1].fill(0);
     let mut any = false;
     for &[s, t] in iv {
         // `s.max(wlo)` and `t.min(whi)` as selects: the same for a NaN end
