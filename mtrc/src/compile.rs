@@ -287,7 +287,10 @@ fn pipeline(
     let mut edge_of: Vec<u32> = Vec::new();
     let done = AtomicU64::new(0);
     let mut level = 0u32;
+    // The MTR phase's three parts, summed over the split levels.
+    let (mut t_expand, mut t_cover, mut t_split) = (Duration::ZERO, Duration::ZERO, Duration::ZERO);
     loop {
+        let t0 = Instant::now();
         let total = jobs.len() as u64;
         progress("mtrs", 0, total);
         done.store(0, Ordering::Relaxed);
@@ -347,7 +350,10 @@ fn pipeline(
                 }
             }
         }
+        let t1 = Instant::now();
         coverage_pass(map, &vis, &paths, &mut cells, &mut diag, progress);
+        let t2 = Instant::now();
+        (t_expand, t_cover) = (t_expand + (t1 - t0), t_cover + (t2 - t1));
         // Split pass: an edge that leaves cells of its own retraction region
         // uncovered gets MTRs on halves, quarters, ... of its path, only for
         // the pieces whose part of the region holds an uncovered cell.
@@ -392,8 +398,18 @@ fn pipeline(
             })
             .collect();
         diag.split_mtrs += jobs.len() as u64;
+        t_split += t2.elapsed();
     }
     lap("mtrs", &mut phases);
+    // Told apart (the laps still sum to the compile's time): the expansion
+    // of every job, the coverage passes, and the split levels' bookkeeping
+    // (with the last round's, which ends the loop).
+    if let Some((_, d)) = phases.pop() {
+        let rest = d.saturating_sub(t_expand + t_cover + t_split);
+        phases.push(("mtrs: expansion".into(), t_expand));
+        phases.push(("mtrs: coverage".into(), t_cover));
+        phases.push(("mtrs: splits".into(), t_split + rest));
+    }
 
     explain_uncovered(map, &ret.label, &cells, &mut diag);
     let ids: Vec<Vec<u32>> = cells

@@ -39,7 +39,9 @@ fn compile_writes_a_decodable_file_and_prints_stats() {
         "MTRs after pruning",
         "coverage",
         "interval entries",
-        "time mtrs",
+        "time mtrs: expansion",
+        "time mtrs: coverage",
+        "time mtrs: splits",
     ] {
         assert!(stdout.contains(key), "missing {key:?} in\n{stdout}");
     }
