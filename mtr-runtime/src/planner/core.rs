@@ -813,6 +813,10 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
     /// `e = |(q − P) × τ|`, and the clip is `f ± 0.9·√(r_far² − e²) / |π|`.
     /// If the clip empties the interval (a bad linearisation on a bent
     /// path) the unclipped interval is kept. O(1) per entry.
+    // Not inlined: its locals then stay off `follow`'s frame, which is live
+    // under the greedies' sub-interval scans, the deepest point of `step`
+    // (Cortex-M4F: 1,944 → 1,816 B; one call a frame).
+    #[inline(never)]
     fn lookup_intervals(&mut self, mtr: u32) {
         let (n, h) = (self.st.n, self.st.h.min(H));
         self.st.ivs_at = 0;
