@@ -34,7 +34,7 @@
 //!   sort is about 6.5 KB in the WebAssembly build, no panic path, and
 //!   O(n log n) with no allocation. The planner sorts its targets' bearings
 //!   with it once a frame.
-//! * [`tan_acute`]: `tan x` for `0 < x < π/2`, bit for bit what
+//! * [`tan_acute`]: `tan x` for `0 ≤ x < π/2`, bit for bit what
 //!   `libm::tanf` returns there — the same polynomial in `f64` on the same
 //!   two branches of its range — without libm's general argument reduction
 //!   (its Payne–Hanek path and table, about 2.5 KB of the WebAssembly
@@ -90,8 +90,9 @@ pub fn min_sel(x: f32, hi: f32) -> f32 {
     if x < hi { x } else { hi }
 }
 
-/// `tan x` for `0 < x < π/2` (see the module overview); NaN outside that
-/// range (NaN included).
+/// `tan x` for `0 ≤ x < π/2` (see the module overview; `−0.0` gives
+/// `−0.0`, as libm's does); NaN outside that range (NaN included). A half
+/// view angle can be 0: half the smallest subnormal rounds to it.
 pub fn tan_acute(x: f32) -> f32 {
     // libm's `tanf` kernel on `[−π/4, π/4]` (the FreeBSD `__kernel_tandf`
     // polynomial), returning `−1/r` for the odd quadrant.
@@ -113,12 +114,12 @@ pub fn tan_acute(x: f32) -> f32 {
         r = (x + s * u) + (s * w) * (t + w * r);
         (if odd { -1.0 / r } else { r }) as f32
     }
-    if !(x > 0.0 && x < core::f32::consts::FRAC_PI_2) {
+    if !(0.0..core::f32::consts::FRAC_PI_2).contains(&x) {
         return f32::NAN;
     }
-    let ix = x.to_bits();
+    let ix = x.to_bits() & 0x7fff_ffff;
     if ix < 0x3980_0000 {
-        // Below 2⁻¹²: tan x rounds to x.
+        // Below 2⁻¹² (zeros included): tan x rounds to x.
         x
     } else if ix <= 0x3f49_0fda {
         // Up to about π/4.
@@ -310,7 +311,7 @@ mod tests {
         for b in bits {
             let x = f32::from_bits(b);
             let got = tan_acute(x);
-            if b > 0 && b < top {
+            if b < top {
                 inside += 1;
                 assert_eq!(got.to_bits(), libm::tanf(x).to_bits(), "tan({x:e})");
             } else {
@@ -318,8 +319,22 @@ mod tests {
             }
         }
         assert!(inside > 1_000_000);
-        for x in [0.0, -0.0, -1.0, f32::NAN, f32::INFINITY, 2.0, 1e30] {
+        for x in [-f32::from_bits(1), -1.0, f32::NAN, f32::INFINITY, 2.0, 1e30] {
             assert!(tan_acute(x).is_nan(), "{x}");
+        }
+    }
+
+    /// Regression: a view angle of the smallest subnormal halves to `+0.0`,
+    /// where libm's tangent is 0 (the stand-off off) and this one was NaN
+    /// (every stand-off weight NaN, and other poses).
+    #[test]
+    fn tan_acute_of_a_zero_half_angle_is_libm_s_zero() {
+        for x in [0.0f32, -0.0, 0.5 * f32::from_bits(1)] {
+            assert_eq!(
+                tan_acute(x).to_bits(),
+                libm::tanf(x).to_bits(),
+                "tan({x:e})"
+            );
         }
     }
 

@@ -292,7 +292,8 @@ impl<const M: usize, const N: usize> Lp<M, N> {
 
     // ---- variable helpers: index j < n structural, n <= j < n+m logical ----
     // Every index comes from a loop over the dimensions or from the basis,
-    // which holds only such indices; a read past them (none happens) is 0
+    // which holds only such indices; a read past them (none happens) gives
+    // a neutral value (0, or `usize::MAX` for a position or a basis entry)
     // and a write is dropped, so no path can panic.
 
     fn bounds(&self, j: usize) -> (f64, f64) {

@@ -222,7 +222,8 @@ pub(crate) struct State<'m, const H: usize> {
     lin: [Lin; SLOTS],
     /// Per step: the predicted group's centroid and covariance (stand-off).
     grp: [Group; H],
-    /// `tan(α/2)` for the stand-off, 0 when it is off or α ≥ π (from `cfg`).
+    /// `tan(α/2)` for the stand-off, 0 when it is off, when α ≥ π, or when
+    /// α/2 rounds to 0 (from `cfg`).
     tan_half: f32,
     /// Where the group may be while nothing is in view (module `search`).
     belief: Belief,
