@@ -62,9 +62,16 @@ pub enum CompileError {
 /// is bounded and the compile time grows linearly with the free cells.
 pub const MAX_PATH_CELLS: f64 = 32.0;
 /// Deepest halving of an edge in the split pass (pieces of 1/2^k of it).
-pub const MAX_SPLIT_LEVELS: u32 = 6;
+pub const MAX_SPLIT_LEVELS: u32 = 10;
 /// The split pass makes no piece shorter than this. [Unit: cells]
-pub const MIN_PIECE_CELLS: f64 = 6.0;
+///
+/// One cell: in corridors one cell wide (mazes) and around small blocks a
+/// cell sees a bend of its edge's path in pieces, and only pieces about a
+/// cell long are seen whole (`maze512-1-0`: 98.40 % covered with a floor
+/// of 6 cells and 6 levels, 99.91 % with 1 and 10; the files 7 % larger).
+/// Pieces are made only where cells are left uncovered, so a fully covered
+/// map compiles as before.
+pub const MIN_PIECE_CELLS: f64 = 1.0;
 
 /// One MTR to build: the part `lo..hi` (fractions of arc length) of an edge.
 #[derive(Clone, Copy, Debug)]

@@ -63,8 +63,9 @@ fn no_mtr_is_a_failure_whatever_the_floor() {
 #[test]
 fn coverage_below_the_floor_fails_and_writes_nothing() {
     let d = scratch("low");
-    // A 5×3 room with a pillar in the middle.
-    std::fs::write(d.join("small.map"), grid_map(&[".....", "..@..", "....."])).unwrap();
+    // A 7×5 room with two pillars: about 91 % of it covered.
+    let rows = [".......", "..@....", ".......", ".....@.", "......."];
+    std::fs::write(d.join("small.map"), grid_map(&rows)).unwrap();
     let (code, _, err) = mtrc_in(&d, &["compile", "small.map", "-o", "small.mtr"]);
     assert_eq!(code, 2, "{err}");
     assert!(!d.join("small.mtr").exists(), "nothing written");
@@ -341,22 +342,33 @@ fn hints_name_only_options_that_apply() {
 #[test]
 fn a_large_uncovered_patch_is_a_warning_that_says_where() {
     let d = scratch("patch");
+    // Blocks of 2×2 and 3×3 cells and λ = 6 (no medial-axis loop around
+    // them): a patch in the top-left corner stays in no MTR.
     let rows = [
-        "@@..@...............",
+        ".........@@@........",
+        "........@@@@........",
+        "........@@@@........",
+        "...@@...............",
+        "...@@......@@@......",
+        "...........@@@......",
+        "........@@.@@@......",
+        "........@@..........",
         "....................",
-        "...@.....@.......@..",
-        "......@.............",
-        "@...@...............",
-        "@..............@....",
-        "............@.......",
-        ".........@..........",
-        ".......@.@......@@@.",
-        "...@..@.......@.....",
+        "....................",
     ];
     std::fs::write(d.join("p.map"), grid_map(&rows)).unwrap();
     let (code, _, err) = mtrc_in(
         &d,
-        &["compile", "p.map", "-o", "p.mtr", "--min-coverage", "0"],
+        &[
+            "compile",
+            "p.map",
+            "-o",
+            "p.mtr",
+            "--min-coverage",
+            "0",
+            "--lambda",
+            "6",
+        ],
     );
     assert_eq!(code, 0, "{err}");
     // The oracle: the largest 4-connected patch of uncovered free cells of
