@@ -41,15 +41,19 @@ wasm=web/pkg/mtr_capi.wasm
 wasm-opt -Oz --enable-bulk-memory --enable-sign-ext --enable-nontrapping-float-to-int \
   --enable-mutable-globals "$wasm" -o "$out/mtr_capi.opt.wasm"
 echo "   mtr_capi.wasm: $(stat -c %s "$wasm") bytes raw, $(stat -c %s "$out/mtr_capi.opt.wasm") bytes after wasm-opt -Oz (goal: 65536)"
-imports=$(node -e 'const m=new WebAssembly.Module(require("fs").readFileSync(process.argv[1])); console.log(WebAssembly.Module.imports(m).length)' "$wasm")
-[ "$imports" = 0 ] || { echo "error: the .wasm imports $imports functions (it must need nothing from its host)"; exit 1; }
+# The names a module imports, space-separated (nothing for none).
+imports_of() {
+  node -e 'const m=new WebAssembly.Module(require("fs").readFileSync(process.argv[1])); console.log(WebAssembly.Module.imports(m).map(i=>i.name).join(" "))' "$1"
+}
+imports=$(imports_of "$wasm")
+[ -z "$imports" ] || { echo "error: the .wasm imports $imports (it must need nothing from its host)"; exit 1; }
 # No panic path: the same build with a panic handler that calls a function
 # defined nowhere (feature prove-no-panic) must still import nothing, so no
 # entry point of the C ABI, the runtime or the loader can reach a panic.
 cargo build -q -p mtr-capi --target wasm32-unknown-unknown --profile wasm --no-default-features \
   --features prove-no-panic --target-dir target/prove-no-panic
 proof=target/prove-no-panic/wasm32-unknown-unknown/wasm/mtr_capi.wasm
-imports=$(node -e 'const m=new WebAssembly.Module(require("fs").readFileSync(process.argv[1])); console.log(WebAssembly.Module.imports(m).map(i=>i.name).join(" "))' "$proof")
+imports=$(imports_of "$proof")
 [ -z "$imports" ] || { echo "error: a panic path is reachable in the WebAssembly build (it imports: $imports)"; exit 1; }
 echo "   no panic path: the build whose panic handler calls a missing function imports nothing"
 

@@ -31,13 +31,13 @@
 //!   equal have the same bits, so every correct sort leaves the same
 //!   array), by insertion sort up to 16 values and heapsort above: a few
 //!   hundred bytes of code where the library's
-//!   sort is about 6.5 KB in the WebAssembly build, no panic path, and
+//!   sort is about 6.7 KB in the WebAssembly build, no panic path, and
 //!   O(n log n) with no allocation. The planner sorts its targets' bearings
 //!   with it once a frame.
 //! * [`tan_acute`]: `tan x` for `0 ≤ x < π/2`, bit for bit what
 //!   `libm::tanf` returns there — the same polynomial in `f64` on the same
 //!   two branches of its range — without libm's general argument reduction
-//!   (its Payne–Hanek path and table, about 2.5 KB of the WebAssembly
+//!   (its Payne–Hanek path and table, about 3.6 KB of the WebAssembly
 //!   build), which that range never reaches. The planner takes the tangent
 //!   of half its view angle once, when it is created.
 
