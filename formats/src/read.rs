@@ -470,12 +470,25 @@ impl<'a> MtrFile<'a> {
     #[inline]
     fn free_word(&self, w: usize) -> u64 {
         let start = w.saturating_mul(8);
-        let mut bytes = [0xFFu8; 8];
-        if let Some(src) = self.occupancy.get(start..) {
-            for (d, s) in bytes.iter_mut().zip(src) {
-                *d = *s;
+        // A whole word in the section: one load (the byte loop below
+        // becomes a `memcpy` call, on every lookup). Only the last word
+        // may be short, and is padded as blocked.
+        let bytes = match self
+            .occupancy
+            .get(start..)
+            .and_then(|s| s.first_chunk::<8>())
+        {
+            Some(&b) => b,
+            None => {
+                let mut b = [0xFFu8; 8];
+                if let Some(src) = self.occupancy.get(start..) {
+                    for (d, s) in b.iter_mut().zip(src) {
+                        *d = *s;
+                    }
+                }
+                b
             }
-        }
+        };
         let mut free = !u64::from_le_bytes(bytes);
         let first = (w as u64).saturating_mul(64);
         let n = u64::from(self.cells);
