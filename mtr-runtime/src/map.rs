@@ -176,6 +176,15 @@ impl<'a> MtrMap<'a> {
             (Some(c), Some(r)) => (c, r),
             _ => return [f32::NAN; 2],
         };
+        self.cell_center_xy(c, r)
+    }
+
+    /// World position of the centre of the cell in column `c`, row `r`
+    /// (the formula of [`Self::cell_center`], for a caller that has the
+    /// column and row already: no division to recover them; no range
+    /// check either, so `c`, `r` should come from [`Self::cell_xy`]).
+    #[inline]
+    pub fn cell_center_xy(&self, c: u32, r: u32) -> [f32; 2] {
         let o = self.origin();
         let cs = self.cell_size();
         [o[0] + (c as f32 + 0.5) * cs, o[1] + (r as f32 + 0.5) * cs]

@@ -168,6 +168,8 @@ fn cells_entries_overlaps() {
             ]
         );
         assert_eq!(m.is_free(cell), cell != 79);
+        assert_eq!(m.cell_xy(c), Some((cc, rr)));
+        assert_eq!(m.cell_center_xy(cc, rr), c);
     }
     assert!(!m.is_free(80));
     assert_eq!(m.cell_at([-1.0, 2.0]), Some(0));

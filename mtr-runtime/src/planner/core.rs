@@ -8,7 +8,7 @@
 
 use super::cells::{CellCache, CellRead};
 use super::cover::{Cover, part_range};
-use super::memory::{EMPTY, Work};
+use super::memory::{EMPTY, Work, pack_cell};
 use super::search::{
     Belief, MtrSet, SEARCH_AFTER, SEARCH_MTRS, SEARCH_STALL, SearchInfo, SearchScratch,
 };
@@ -545,7 +545,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             let mut cp = self.map.cell_xy(p);
             for (i, cell) in cells.iter_mut().take(self.st.h).enumerate() {
                 (p, v, cp) = advance_tracked(&self.map, p, cp, v, dt);
-                *cell = cp.map_or(u32::MAX, |(c, r)| self.map.cell_index(c, r));
+                *cell = cp.map_or(u32::MAX, |(c, r)| pack_cell(c, r));
                 if i == 0 {
                     *next = p;
                 }
@@ -748,9 +748,9 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         }
     }
 
-    /// Slot 0's interval of target `k` at step `i` from entry `e` of
-    /// `cell`, range-clipped; counts the target once per step. `q` caches
-    /// the cell's centre. (On the pass's split borrows: `lin0` is slot 0's
+    /// Slot 0's interval of target `k` at step `i` from entry `e` of the
+    /// cell at `xy`, range-clipped; counts the target once per step. `q`
+    /// caches the cell's centre. (On the pass's split borrows: `lin0` is slot 0's
     /// linearisation, `cnt0` its count at step `i`.)
     #[allow(clippy::too_many_arguments)]
     #[inline]
@@ -760,12 +760,12 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         r_far: f32,
         w: &mut Work,
         cnt0: &mut u16,
-        (k, i, cell): (usize, usize, u32),
+        (k, i, xy): (usize, usize, Option<(u32, u32)>),
         q: &mut [f32; 2],
         e: RawEntry,
     ) {
         if q[0].is_nan() {
-            *q = map.cell_center(cell);
+            *q = centre(map, xy);
         }
         let v = lin0.clip(*q, dequantize(e.s), dequantize(e.t), r_far);
         Self::set_iv0(w, cnt0, k, i, v);
@@ -864,7 +864,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 // h ≤ 2: both probes are one step, looked up once and
                 // scored twice (as two probes).
                 let again = p == 1 && probe[0] == i;
-                let cell = w.cell(k, i);
+                let xy = w.cell_xy(k, i);
+                let cell = index(&map, xy);
                 let mut q = [f32::NAN; 2];
                 let mut seen = 0u32;
                 for e in map.raw_entries(cell) {
@@ -875,7 +876,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                         && !again
                         && let Some(c0) = st.cnt[0].get_mut(i)
                     {
-                        let at = (k, i, cell);
+                        let at = (k, i, xy);
                         Self::put_slot0(&map, &st.lin[0], r_far, w, c0, at, &mut q, e);
                     }
                     let nb = st.neigh.iter().take(nn).position(|nb| nb.mtr == e.mtr);
@@ -943,7 +944,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 continue;
             }
             for k in 0..n {
-                let cell = w.cell(k, i);
+                let xy = w.cell_xy(k, i);
+                let cell = index(&map, xy);
                 let (read_has, read_v0);
                 if let Some(r) = cells.as_deref().and_then(|cc| cc.get(cell)) {
                     read_has = r.has();
@@ -967,7 +969,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                             if st.slot_mtr[c] == e.mtr {
                                 if c == 0 {
                                     if q[0].is_nan() {
-                                        q = map.cell_center(cell);
+                                        q = centre(&map, xy);
                                     }
                                     let (s, t) = (dequantize(e.s), dequantize(e.t));
                                     v0 = st.lin[0].clip(q, s, t, r_far);
@@ -1014,9 +1016,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
         for i in 0..self.st.h {
             let (mut sx, mut sy, mut m) = (0.0f32, 0.0f32, 0u32);
             for k in 0..self.st.n {
-                let cell = self.w.cell(k, i);
-                if cell != u32::MAX {
-                    let q = self.map.cell_center(cell);
+                if let Some((c, r)) = self.w.cell_xy(k, i) {
+                    let q = self.map.cell_center_xy(c, r);
                     // Kept for the second pass (`ivs` is free until the
                     // switch slots' lookups).
                     if let Some(v) = self.w.ivs.get_mut(k) {
@@ -1251,10 +1252,12 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             .filter(|&p| ivs_key(c, p).is_some_and(|key| key == st.ivs_at));
         let mut cells = st.scratch.lookup_mut().map(|l| &mut l.cells);
         for k in 0..st.n {
-            let cell = w.cell(k, i);
-            if after.is_some_and(|p| w.cell(k, p) == cell) {
+            let packed = w.cell(k, i);
+            if after.is_some_and(|p| w.cell(k, p) == packed) {
                 continue;
             }
+            let xy = w.cell_xy(k, i);
+            let cell = index(&map, xy);
             let mut v = EMPTY;
             // The lookup pass saw no entry for this slot: nothing to read
             // (a step the mask does not hold is always looked up).
@@ -1269,7 +1272,7 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                     if let Some(e) = map.entries(cell).find(|e| e.mtr >= m)
                         && e.mtr == m
                     {
-                        v = lin.clip(map.cell_center(cell), e.s, e.t, rf);
+                        v = lin.clip(centre(&map, xy), e.s, e.t, rf);
                     }
                     if let Some(cc) = cells.as_deref_mut() {
                         cc.put_slot(cell, c, v);
@@ -1974,6 +1977,24 @@ fn move_toward(p: [f32; 2], q: [f32; 2], step: f32) -> [f32; 2] {
 
 fn sq(v: f32) -> f32 {
     v * v
+}
+
+/// The index of the predicted cell at `xy` (column, row; `u32::MAX` off
+/// the map), for its entries and the frame's cell reads: what
+/// [`MtrMap::cell_index`] gives, without its saturation, which a cell of
+/// the map never needs (`r·W + c < W·H`, which fits a `u32`).
+#[inline]
+fn index(map: &MtrMap, xy: Option<(u32, u32)>) -> u32 {
+    xy.map_or(u32::MAX, |(c, r)| {
+        r.wrapping_mul(map.width()).wrapping_add(c)
+    })
+}
+
+/// The centre of the predicted cell at `xy` (NaN off the map), as
+/// [`MtrMap::cell_center`] gives it for the cell's index.
+#[inline]
+fn centre(map: &MtrMap, xy: Option<(u32, u32)>) -> [f32; 2] {
+    xy.map_or([f32::NAN; 2], |(c, r)| map.cell_center_xy(c, r))
 }
 
 #[cfg(test)]

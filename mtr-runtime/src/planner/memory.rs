@@ -15,7 +15,7 @@
 //!
 //! | table | element | count | bytes |
 //! |---|---|---|---|
-//! | predicted cell of target k at step i (`k·h + i`) | `u32` | cap·h | 4·cap·h |
+//! | predicted cell of target k at step i (`k·h + i`), as column and row ([`pack_cell`]) | `u32` | cap·h | 4·cap·h |
 //! | slot 0's interval of target k at step i (`i·cap + k`) | `[f32; 2]` | cap·h | 8·cap·h |
 //! | positions, velocities, next positions, one step of another slot's intervals | `[f32; 2]` | 4·cap | 32·cap |
 //! | heading angles | `f32` | cap | 4·cap |
@@ -30,6 +30,24 @@ use zerocopy::{FromBytes, IntoBytes, KnownLayout};
 pub const MAX_HORIZON: usize = 20;
 /// Most target slots (visible + ghosts) of a [`crate::BufPlanner`].
 pub const MAX_CAPACITY: usize = 4096;
+
+/// A predicted cell as the table holds it: column `c` in the low 16 bits,
+/// row `r` in the high ones. The format's sides are at most 2¹⁶ cells and
+/// not both 2¹⁶ (their product fits a `u32`), so `c`, `r` < 2¹⁶ and no
+/// cell packs to `u32::MAX`, which marks "off the map". Kept as column and
+/// row rather than the cell index so its centre, which the group's
+/// statistics and the range clipping need for every target and step,
+/// takes no division; the index is one multiply away.
+#[inline]
+pub(crate) fn pack_cell(c: u32, r: u32) -> u32 {
+    (c & 0xFFFF) | r << 16
+}
+
+/// The column and row [`pack_cell`] packed (`None` for `u32::MAX`).
+#[inline]
+pub(crate) fn unpack_cell(p: u32) -> Option<(u32, u32)> {
+    (p != u32::MAX).then_some((p & 0xFFFF, p >> 16))
+}
 
 /// An interval that holds nothing (`s > t`).
 pub(crate) const EMPTY: [f32; 2] = [1.0, 0.0];
@@ -135,7 +153,8 @@ pub(crate) struct Work<'b> {
     pub ivs: &'b mut [[f32; 2]],
     /// Scratch for the heading's angular sweep. [Size: cap] [Unit: rad]
     pub angles: &'b mut [f32],
-    /// Predicted cell of target k at step i+1 at `k·hs + i`. [Size: cap × hs]
+    /// Predicted cell of target k at step i+1 at `k·hs + i`, as its column
+    /// and row ([`pack_cell`]; `u32::MAX`: off the map). [Size: cap × hs]
     pub cells: &'b mut [u32],
     /// Slot 0's interval of target k at step i at `i·cap + k`; `EMPTY` when
     /// none. [Size: hs × cap] [Unit: path parameter]
@@ -184,9 +203,17 @@ impl<'b> Work<'b> {
         }
     }
 
-    /// Predicted cell of target `k` at step `i` (`u32::MAX` off the table).
+    /// Predicted cell of target `k` at step `i` as [`pack_cell`] packs it
+    /// (`u32::MAX` off the map or off the table): equal for the same cell.
     pub fn cell(&self, k: usize, i: usize) -> u32 {
         self.cells.get(k * self.hs + i).copied().unwrap_or(u32::MAX)
+    }
+
+    /// Column and row of target `k`'s predicted cell at step `i` (`None`
+    /// off the map or off the table).
+    #[inline]
+    pub fn cell_xy(&self, k: usize, i: usize) -> Option<(u32, u32)> {
+        unpack_cell(self.cell(k, i))
     }
 
     /// Slot 0's intervals of targets `0..n` at step `i`.
@@ -318,6 +345,31 @@ impl<const N: usize, const H: usize> Store<N, H> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every column and row a valid map can have (both below 2¹⁶, not both
+    /// 2¹⁶ − 1, since the sides' product fits a `u32`) packs to a word that
+    /// unpacks to it, is not the off-map mark, and differs from every
+    /// other cell's: sampled on a grid through the extremes.
+    #[test]
+    fn packed_cells_unpack_and_never_collide_with_the_off_map_mark() {
+        let vals: [u32; 8] = [0, 1, 2, 255, 256, 4097, 65534, 65535];
+        let mut seen = [0u32; 64];
+        let mut n = 0;
+        for &c in &vals {
+            for &r in &vals {
+                if c == 65535 && r == 65535 {
+                    continue;
+                }
+                let p = pack_cell(c, r);
+                assert_ne!(p, u32::MAX, "{c} {r}");
+                assert_eq!(unpack_cell(p), Some((c, r)));
+                assert!(!seen[..n].contains(&p), "{c} {r} collides");
+                seen[n] = p;
+                n += 1;
+            }
+        }
+        assert_eq!(unpack_cell(u32::MAX), None);
+    }
 
     /// Every switch slot and masked step has its own bit of the two words,
     /// and nothing else has one.
