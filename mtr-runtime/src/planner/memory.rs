@@ -15,7 +15,7 @@
 //!
 //! | table | element | count | bytes |
 //! |---|---|---|---|
-//! | predicted cell of target k at step i (`k·h + i`), as column and row ([`pack_cell`]) | `u32` | cap·h | 4·cap·h |
+//! | predicted cell of target k at step i (`k·h + i`), as column and row (`pack_cell`) | `u32` | cap·h | 4·cap·h |
 //! | slot 0's interval of target k at step i (`i·cap + k`) | `[f32; 2]` | cap·h | 8·cap·h |
 //! | positions, velocities, next positions, one step of another slot's intervals | `[f32; 2]` | 4·cap | 32·cap |
 //! | heading angles | `f32` | cap | 4·cap |
