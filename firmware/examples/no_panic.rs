@@ -54,6 +54,10 @@ fn main() -> ! {
             acc ^= m.cell_center(c)[0].to_bits();
         }
         acc ^= m.cell_center(u)[1].to_bits() ^ u32::from(m.is_free(u));
+        if let Some((c, r)) = m.cell_xy(q) {
+            acc ^= m.cell_index(c, r) ^ m.cell_center_xy(c, r)[0].to_bits();
+        }
+        acc ^= m.cell_center_xy(u, n as u32)[1].to_bits();
         acc ^= m.entries(u).count() as u32;
         acc ^= m.path_point(u, f)[1].to_bits() ^ m.path_param(u, q).to_bits();
         acc ^= m.path_length(u).to_bits();
