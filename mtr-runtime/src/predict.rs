@@ -60,6 +60,30 @@ pub fn advance_tracked(
     v: [f32; 2],
     dt: f32,
 ) -> ([f32; 2], [f32; 2], Option<(u32, u32)>) {
+    let (p, v, cp, _) = advance_known(map, p, cp, false, v, dt);
+    (p, v, cp)
+}
+
+/// What [`advance_known`] returns: the new position, velocity and cell (as
+/// [`advance_tracked`] gives them), and whether that cell is known free.
+pub type KnownStep = ([f32; 2], [f32; 2], Option<(u32, u32)>, bool);
+
+/// [`advance_tracked`] that also carries what the last step learnt of the
+/// cell: `free` says that `cp` is known to be a free cell (the fast path
+/// found it so), and the fourth value says the same of the new cell. A
+/// step that stays in a cell known free then needs no occupancy read (the
+/// one the fast path would make finds it free, and the step is taken
+/// whole); everything else is [`advance_tracked`]'s, so the positions,
+/// velocities and cells are the same. Pass `false` when nothing is known.
+#[inline]
+pub fn advance_known(
+    map: &MtrMap,
+    p: [f32; 2],
+    cp: Option<(u32, u32)>,
+    free: bool,
+    v: [f32; 2],
+    dt: f32,
+) -> KnownStep {
     let cs = map.cell_size();
     let dx = v[0] * dt;
     let dy = v[1] * dt;
@@ -67,7 +91,7 @@ pub fn advance_tracked(
     // the square root waits for the sub-steps that need it.
     let len2 = dx * dx + dy * dy;
     if !(len2 > 0.0) || !(cs > 0.0) {
-        return (p, [0.0, 0.0], cp);
+        return (p, [0.0, 0.0], cp, free);
     }
     // Fast path: a step of at most one cell per axis whose end cell is free
     // and, when it goes to a diagonal neighbour, whose two side cells are
@@ -78,16 +102,21 @@ pub fn advance_tracked(
         // A cell's column depends on x alone and its row on y alone, so the
         // side cells of a diagonal step, those of `(q.x, p.y)` and
         // `(p.x, q.y)`, are `(qx, py)` and `(px, qy)`.
-        if let (Some((px, py)), Some((qx, qy))) = (cp, map.cell_xy(q))
-            && map.is_free(map.cell_index(qx, qy))
-            && (px == qx
-                || py == qy
-                || (map.is_free(map.cell_index(qx, py)) && map.is_free(map.cell_index(px, qy))))
-        {
-            return (q, v, Some((qx, qy)));
+        if let (Some((px, py)), Some((qx, qy))) = (cp, map.cell_xy(q)) {
+            let same = px == qx && py == qy;
+            if (same && free)
+                || (map.is_free(map.cell_index(qx, qy))
+                    && (px == qx
+                        || py == qy
+                        || (map.is_free(map.cell_index(qx, py))
+                            && map.is_free(map.cell_index(px, qy)))))
+            {
+                return (q, v, Some((qx, qy)), true);
+            }
         }
     }
-    sub_steps(map, p, v, dt, len2)
+    let (p, v, cp) = sub_steps(map, p, v, dt, len2);
+    (p, v, cp, false)
 }
 
 /// [`advance_tracked`] past its fast path: the step in sub-steps of at

@@ -5,7 +5,10 @@
 //! root up front): the same positions, velocities and cells, bit for bit,
 //! over 20-step predictions from random starts and velocities — slow and
 //! fast, diagonal into corners, along walls, off the map, NaN and infinite
-//! — on a walled ASCII map and on the bundled *bars* map.
+//! — on a walled ASCII map and on the bundled *bars* map. The planner's
+//! form (`predict::advance_known`, which also carries whether the cell is
+//! known free, so a step that stays in it reads no occupancy) against the
+//! same reference.
 // `!(a > b)` is the reference's own test: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
@@ -13,7 +16,7 @@
 mod util;
 
 use mtr_runtime::MtrMap;
-use mtr_runtime::predict::advance_tracked;
+use mtr_runtime::predict::{advance_known, advance_tracked};
 use mtr_tests::Rng;
 use mtrc::read::{ReadOptions, read_map};
 use util::*;
@@ -86,10 +89,11 @@ fn value(r: &mut Rng, span: f32) -> f32 {
     }
 }
 
-fn check(map: &MtrMap, trials: u32, seed: u64) -> u32 {
+fn check(map: &MtrMap, trials: u32, seed: u64) -> (u32, u32) {
     let mut r = Rng(seed);
     let span = map.width().max(map.height()) as f32 * map.cell_size();
     let mut slow_paths = 0;
+    let mut stayed = 0;
     for _ in 0..trials {
         let mut p = [value(&mut r, span), value(&mut r, span)];
         // Velocities from still to four cells a step (Δt 0.1 s).
@@ -107,9 +111,28 @@ fn check(map: &MtrMap, trials: u32, seed: u64) -> u32 {
         }
         let (mut tp, mut tv) = (p, v);
         let mut cp = map.cell_xy(tp);
+        // The planner's form: what each step learnt of its cell carried on.
+        let (mut kp, mut kv, mut kc, mut kfree) = (p, v, cp, false);
         for step in 0..20 {
             let (rp, rv) = reference_advance(map, p, v, 0.1);
             let (np, nv, nc) = advance_tracked(map, tp, cp, tv, 0.1);
+            let known = advance_known(map, kp, kc, kfree, kv, 0.1);
+            assert_eq!(
+                (bits(known.0), bits(known.1), known.2),
+                (bits(rp), bits(rv), map.cell_xy(rp)),
+                "known-free step {step} from {p:?}, v {v:?}"
+            );
+            if known.3 {
+                // It says free only of a free cell.
+                let cell = known.2.map(|(c, r)| map.cell_index(c, r));
+                assert!(cell.is_some_and(|c| map.is_free(c)), "step {step}");
+            }
+            // Steps that took the shortcut: a moving target staying in a
+            // cell known free.
+            if kfree && known.2 == kc && bits(known.0) != bits(kp) {
+                stayed += 1;
+            }
+            (kp, kv, kc, kfree) = known;
             assert_eq!(
                 bits(np),
                 bits(rp),
@@ -133,7 +156,7 @@ fn check(map: &MtrMap, trials: u32, seed: u64) -> u32 {
             (tp, tv, cp) = (np, nv, nc);
         }
     }
-    slow_paths
+    (slow_paths, stayed)
 }
 
 #[test]
@@ -150,10 +173,12 @@ fn tracked_prediction_matches_the_reference_on_a_walled_map() {
     ];
     let bytes = compile_bytes(&ascii_map("walled", ROWS));
     let map = MtrMap::from_bytes(&bytes).unwrap();
-    let slid = check(&map, 4000, 0x5eed_0001);
+    let (slid, stayed) = check(&map, 4000, 0x5eed_0001);
     // The walls must have been hit (velocities changed by sliding or
-    // stopping), or the slow path went untested.
+    // stopping), or the slow path went untested; and moving targets must
+    // have stayed in cells known free, or the shortcut went untested.
     assert!(slid > 1000, "only {slid} steps slid or stopped");
+    assert!(stayed > 1000, "only {stayed} steps stayed in a known cell");
 }
 
 #[test]
@@ -162,6 +187,7 @@ fn tracked_prediction_matches_the_reference_on_bars() {
     let map = read_map(&path, &ReadOptions::default()).expect("bundled bars map");
     let bytes = compile_bytes(&map);
     let map = MtrMap::from_bytes(&bytes).unwrap();
-    let slid = check(&map, 2000, 0x5eed_0002);
+    let (slid, stayed) = check(&map, 2000, 0x5eed_0002);
     assert!(slid > 200, "only {slid} steps slid or stopped");
+    assert!(stayed > 1000, "only {stayed} steps stayed in a known cell");
 }

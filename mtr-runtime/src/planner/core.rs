@@ -21,7 +21,7 @@ use crate::fmath::{self, max_sel, min_sel};
 use crate::ghost::{ghost_radius, place_ghosts};
 use crate::lp::{Lp, LpStatus};
 use crate::map::MtrMap;
-use crate::predict::{advance, advance_tracked, clip_speed};
+use crate::predict::{advance, advance_known, clip_speed};
 use crate::route::Router;
 use core::f32::consts::TAU;
 use mtr_format::{Entry as RawEntry, dequantize};
@@ -542,9 +542,9 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
             .zip(self.w.next_pos.iter_mut());
         for ((&p0, &v0), (cells, next)) in targets.zip(out).take(self.st.n) {
             let (mut p, mut v) = (p0, v0);
-            let mut cp = self.map.cell_xy(p);
+            let (mut cp, mut free) = (self.map.cell_xy(p), false);
             for (i, cell) in cells.iter_mut().take(self.st.h).enumerate() {
-                (p, v, cp) = advance_tracked(&self.map, p, cp, v, dt);
+                (p, v, cp, free) = advance_known(&self.map, p, cp, free, v, dt);
                 *cell = cp.map_or(u32::MAX, |(c, r)| pack_cell(c, r));
                 if i == 0 {
                     *next = p;
