@@ -129,6 +129,135 @@ fn ceil_in(x: f32, last: i32) -> i32 {
     (t + i32::from((t as f32) < x)).min(last + 1)
 }
 
+/// Whether [`best_bin`] turns the intervals into bins [`CHUNK`] at a
+/// time ([`count_lanes`]) or one by one ([`count_scalar`]): the same
+/// counts either way (a unit test checks them against each other). The
+/// chunks pay where the target has vector lanes (on the planner bench at
+/// 50 targets, −2.5 % of `step`'s instructions on x86-64); on a scalar
+/// core such as the Cortex-M4F their stores and loads cost more than the
+/// branches they remove (+3.6 % of `step` there).
+const LANE_PASS: bool = cfg!(any(
+    target_arch = "x86_64",
+    target_arch = "aarch64",
+    all(target_arch = "wasm32", target_feature = "simd128")
+));
+
+/// Intervals [`count_lanes`] turns into bins at a time.
+const CHUNK: usize = 8;
+
+/// Adds every interval of `iv` clipped to the window `(wlo, whi)` (not
+/// NaN, `wlo ≤ whi`) to the difference array `bins`: +1 at the first bin
+/// whose centre it holds, −1 past the last. Returns whether any interval
+/// meets the window at all. One interval at a time.
+fn count_scalar(iv: &[[f32; 2]], (wlo, whi): (f32, f32), bins: &mut [i32; BINS + 1]) -> bool {
+    let (b, last) = (BINS as f32, BINS as i32 - 1);
+    let mut any = false;
+    for &[s, t] in iv {
+        // `s.max(wlo)` and `t.min(whi)` as selects: the same for a NaN end
+        // (the window's end; the window is not NaN here), and where they
+        // may differ, the sign of a zero, neither the test nor the bins do.
+        let lo = if s > wlo { s } else { wlo };
+        let hi = if t < whi { t } else { whi };
+        if !(lo <= hi) {
+            continue;
+        }
+        any = true;
+        // Bins `blo..=bhi` have their centres in `[lo, hi]`; both lie in
+        // `0..BINS` when `blo ≤ bhi`.
+        let blo = ceil_in(lo * b - 0.5, last).max(0);
+        let bhi = floor_in(hi * b - 0.5, last).min(last);
+        if blo <= bhi {
+            bins[blo as usize] += 1;
+            bins[bhi as usize + 1] -= 1;
+        }
+    }
+    any
+}
+
+/// [`count_scalar`] in chunks of [`CHUNK`] intervals: first every
+/// interval's bins, with no branch and no float-to-integer conversion
+/// ([`floor_lanes`], [`ceil_lanes`]), so the compiler puts them on vector
+/// lanes, then the difference array. A short last chunk is padded with an
+/// interval that meets no window (`[1, 0]`: clipped, its start is at
+/// least 1 and its end at most 0).
+fn count_lanes(iv: &[[f32; 2]], (wlo, whi): (f32, f32), bins: &mut [i32; BINS + 1]) -> bool {
+    let (b, last) = (BINS as f32, BINS as i32 - 1);
+    let mut any = false;
+    for chunk in iv.chunks(CHUNK) {
+        let mut ends = [[1.0f32, 0.0]; CHUNK];
+        for (e, &v) in ends.iter_mut().zip(chunk) {
+            *e = v;
+        }
+        let (mut meets, mut blo, mut bhi) = ([false; CHUNK], [0i32; CHUNK], [0i32; CHUNK]);
+        let out = meets.iter_mut().zip(blo.iter_mut()).zip(bhi.iter_mut());
+        for (&[s, t], ((m, a), z)) in ends.iter().zip(out) {
+            let lo = if s > wlo { s } else { wlo };
+            let hi = if t < whi { t } else { whi };
+            *m = lo <= hi;
+            *a = ceil_lanes(lo * b - 0.5, last).max(0);
+            *z = floor_lanes(hi * b - 0.5, last).min(last);
+        }
+        for ((&m, &a), &z) in meets.iter().zip(&blo).zip(&bhi) {
+            any |= m;
+            // `0 ≤ a ≤ z ≤ BINS − 1`: both places are in the table (said
+            // as `get_mut`, since the bounds do not survive the arrays).
+            if m && a <= z {
+                if let Some(v) = bins.get_mut(a as usize) {
+                    *v += 1;
+                }
+                if let Some(v) = bins.get_mut(z as usize + 1) {
+                    *v -= 1;
+                }
+            }
+        }
+    }
+    any
+}
+
+/// [`floor_in`] without a branch or a float-to-integer conversion (the
+/// saturating `as` is not put on vector lanes on the baseline x86-64):
+/// `x` is clamped first by selects (NaN to −1), the floor of the clamped
+/// value is the clamped floor, and [`nearest`] and one comparison give it.
+#[inline]
+fn floor_lanes(x: f32, last: i32) -> i32 {
+    let x = clamp_bins(x, last);
+    let (r, rf) = nearest(x);
+    r - i32::from(rf > x)
+}
+
+/// [`ceil_in`] as [`floor_lanes`] computes the floor.
+#[inline]
+fn ceil_lanes(x: f32, last: i32) -> i32 {
+    let x = clamp_bins(x, last);
+    let (r, rf) = nearest(x);
+    r + i32::from(rf < x)
+}
+
+/// `x` clamped to `[−1, last + 1]`, NaN to −1, by selects (`f32::max` and
+/// `min` are library calls on the Cortex-M4F; see [`crate::fmath`]).
+/// `last + 1` must be at most 2²² (the scan's is `BINS`).
+#[inline]
+fn clamp_bins(x: f32, last: i32) -> f32 {
+    let top = (last + 1) as f32;
+    let x = if x > -1.0 { x } else { -1.0 };
+    if x < top { x } else { top }
+}
+
+/// The integer nearest `x` (ties to even), as an `i32` and as an `f32`,
+/// for `|x| ≤ 2²²`: `x + 1.5·2²³` lies in `[2²³, 2²⁴)`, where the float's
+/// unit is 1, so the sum is that integer plus `1.5·2²³` exactly, its bits
+/// are the integer plus those of `1.5·2²³`, and subtracting `1.5·2²³`
+/// again is exact.
+#[inline]
+fn nearest(x: f32) -> (i32, f32) {
+    const MAGIC: f32 = 12_582_912.0; // 1.5·2²³
+    let f = x + MAGIC;
+    (
+        (f.to_bits() as i32).wrapping_sub(MAGIC.to_bits() as i32),
+        f - MAGIC,
+    )
+}
+
 /// The centre of bin `j` (of [`BINS`] per path), exact in `f32`.
 /// [Unit: path parameter]
 #[inline]
@@ -182,26 +311,11 @@ pub(crate) fn best_bin(
     let jhi = jhi.min(BINS - 1);
     let jlo = jlo.min(jhi);
     bins[jlo..=jhi + 1].fill(0);
-    let mut any = false;
-    for &[s, t] in iv {
-        // `s.max(wlo)` and `t.min(whi)` as selects: the same for a NaN end
-        // (the window's end; the window is not NaN here), and where they
-        // may differ, the sign of a zero, neither the test nor the bins do.
-        let lo = if s > wlo { s } else { wlo };
-        let hi = if t < whi { t } else { whi };
-        if !(lo <= hi) {
-            continue;
-        }
-        any = true;
-        // Bins `blo..=bhi` have their centres in `[lo, hi]`; both lie in
-        // `0..BINS` when `blo ≤ bhi`.
-        let blo = ceil_in(lo * b - 0.5, last).max(0);
-        let bhi = floor_in(hi * b - 0.5, last).min(last);
-        if blo <= bhi {
-            bins[blo as usize] += 1;
-            bins[bhi as usize + 1] -= 1;
-        }
-    }
+    let any = if LANE_PASS {
+        count_lanes(iv, win, bins)
+    } else {
+        count_scalar(iv, win, bins)
+    };
     if !any {
         return None;
     }
@@ -319,6 +433,9 @@ mod tests {
         }
         Some(best.map(|(j, score, _, w)| (j, score, w)))
     }
+
+    /// An interval that holds nothing (start above end).
+    const EMPTY_IV: [f32; 2] = [1.0, 0.0];
 
     /// What [`best_subinterval`] returns.
     type Step = (f32, f32, u32, (f32, f32));
@@ -462,7 +579,54 @@ mod tests {
             // NaN: the library gives NaN, which `max` turns into −1.
             assert_eq!(floor_in(x, last), lo, "floor of {x:e}");
             assert_eq!(ceil_in(x, last), hi, "ceil of {x:e}");
+            assert_eq!(floor_lanes(x, last), lo, "lanes' floor of {x:e}");
+            assert_eq!(ceil_lanes(x, last), hi, "lanes' ceil of {x:e}");
         }
+    }
+
+    #[test]
+    fn the_lane_pass_counts_what_the_scalar_pass_counts() {
+        let mut rng = Rng(0x5eed_1a4e);
+        // Ends in and around the path, on bin centres and edges, and the
+        // odd ones: NaN, infinities, an empty interval.
+        let end = |rng: &mut Rng| match rng.next() % 8 {
+            0 => [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -0.0, 1.0, 0.0]
+                [(rng.next() % 6) as usize],
+            1 => (rng.next() % (2 * BINS as u64 + 1)) as f32 * 0.5 / BINS as f32,
+            2 => rng.f() * 3.0 - 1.0,
+            _ => rng.param(),
+        };
+        let (mut met, mut counted) = (0, 0);
+        for case in 0..40_000 {
+            let n = (rng.next() % 41) as usize;
+            let iv: Vec<[f32; 2]> = (0..n)
+                .map(|_| {
+                    if rng.next().is_multiple_of(10) {
+                        EMPTY_IV
+                    } else {
+                        let (a, z) = (end(&mut rng), end(&mut rng));
+                        if rng.next().is_multiple_of(4) {
+                            [a, z]
+                        } else {
+                            [a.min(z), a.max(z)]
+                        }
+                    }
+                })
+                .collect();
+            let (a, z) = (end(&mut rng), end(&mut rng));
+            if a.is_nan() || z.is_nan() {
+                continue;
+            }
+            let win = (a.min(z), a.max(z));
+            let (mut scalar, mut lanes) = ([0i32; BINS + 1], [0i32; BINS + 1]);
+            let want = count_scalar(&iv, win, &mut scalar);
+            let got = count_lanes(&iv, win, &mut lanes);
+            assert_eq!(got, want, "case {case}: {iv:?} window {win:?}");
+            assert_eq!(lanes, scalar, "case {case}: {iv:?} window {win:?}");
+            met += usize::from(want);
+            counted += usize::from(scalar.iter().any(|&v| v != 0));
+        }
+        assert!(met > 20_000 && counted > 15_000, "{met} {counted}");
     }
 
     #[test]
