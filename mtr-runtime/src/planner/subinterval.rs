@@ -132,10 +132,11 @@ fn ceil_in(x: f32, last: i32) -> i32 {
 /// Whether [`best_bin`] turns the intervals into bins [`CHUNK`] at a
 /// time ([`count_lanes`]) or one by one ([`count_scalar`]): the same
 /// counts either way (a unit test checks them against each other). The
-/// chunks pay where the target has vector lanes (on the planner bench at
-/// 50 targets, −2.5 % of `step`'s instructions on x86-64); on a scalar
-/// core such as the Cortex-M4F their stores and loads cost more than the
-/// branches they remove (+3.6 % of `step` there).
+/// chunks pay where the target has vector lanes (on the planner bench,
+/// *bars* at 50 targets, −2.9 % of `step`'s instructions on x86-64); on a
+/// scalar core such as the Cortex-M4F their stores and loads cost more
+/// than the branches they remove (+3.5 % of `step`'s instructions in the
+/// firmware check, +4.2 % with the lanes' floor and ceiling as well).
 const LANE_PASS: bool = cfg!(any(
     target_arch = "x86_64",
     target_arch = "aarch64",
