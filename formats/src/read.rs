@@ -59,6 +59,79 @@ impl Iterator for CellEntries<'_> {
 
 impl core::iter::FusedIterator for CellEntries<'_> {}
 
+impl<'a> CellEntries<'a> {
+    /// The next entry's MTR id, with its ends left unread
+    /// ([`EntryEnds::get`] reads them): the same ids and ends as
+    /// [`Iterator::next`], for a reader that wants the ends of only some
+    /// entries (the runtime planner, which reads ids up to the slots it
+    /// plans on). The stream was validated when the file was parsed, so an
+    /// entry is taken from its tag and first byte alone; an id too large
+    /// for that byte (a varint follows) goes through the full decoder.
+    #[inline]
+    pub fn next_lazy(&mut self) -> Option<(u32, EntryEnds<'a>)> {
+        let all = self.rest;
+        let (&b0, rest) = all.split_first()?;
+        let tag = b0 >> 6;
+        let delta = b0 & 0x3F;
+        if delta == DELTA_ESCAPE {
+            // Rare (an id 63 or more past the previous one): the full
+            // decoder; the ends are the entry's last bytes.
+            let e = self.next()?;
+            let used = all.len().saturating_sub(self.rest.len());
+            let n = ends_len(tag);
+            let ends = all.get(used.saturating_sub(n)..used).unwrap_or(&[]);
+            return Some((e.mtr, EntryEnds { tag, ends }));
+        }
+        let base = self.prev.map_or(0, |p| p.wrapping_add(1));
+        let mtr = base.wrapping_add(u32::from(delta));
+        let Some((ends, after)) = rest.split_at_checked(ends_len(tag)) else {
+            // Impossible after validation; stop rather than panic.
+            self.rest = &[];
+            return None;
+        };
+        self.rest = after;
+        self.prev = Some(mtr);
+        Some((mtr, EntryEnds { tag, ends }))
+    }
+}
+
+/// Bytes of stored ends after an entry's first byte (and id varint) for
+/// its tag (FORMAT.md §5.4).
+#[inline]
+fn ends_len(tag: u8) -> usize {
+    match tag {
+        TAG_FULL => 0,
+        TAG_TO_T | TAG_FROM_S => 2,
+        _ => 4,
+    }
+}
+
+/// The ends of one entry, unread (see [`CellEntries::next_lazy`]).
+#[derive(Clone, Copy, Debug)]
+pub struct EntryEnds<'a> {
+    tag: u8,
+    /// The stored ends: none, one or two little-endian `u16`.
+    ends: &'a [u8],
+}
+
+impl EntryEnds<'_> {
+    /// The quantized ends `(s, t)`, as [`Iterator::next`] gives them.
+    #[inline]
+    pub fn get(&self) -> (u16, u16) {
+        let (first, second) = match *self.ends {
+            [a, b, c, d] => (u16::from_le_bytes([a, b]), u16::from_le_bytes([c, d])),
+            [a, b] => (u16::from_le_bytes([a, b]), 0),
+            _ => (0, 0),
+        };
+        match self.tag {
+            TAG_FULL => (0, u16::MAX),
+            TAG_TO_T => (0, first),
+            TAG_FROM_S => (first, u16::MAX),
+            _ => (first, second),
+        }
+    }
+}
+
 /// One MTR-table record, decoded.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MtrRecordView {
@@ -1139,5 +1212,84 @@ fn record(r: &MtrRecord) -> MtrRecordView {
         path_count: r.path_count.get(),
         overlap_start: r.overlap_start.get(),
         overlap_count: r.overlap_count.get(),
+    }
+}
+
+#[cfg(all(test, feature = "write"))]
+mod tests {
+    //! The lazy walk against the full decoder on canonical streams.
+    use super::*;
+    use crate::write::encode_entry;
+    use alloc::vec::Vec;
+
+    /// A small xorshift, so the test needs no crate.
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            self.0
+        }
+    }
+
+    #[test]
+    fn the_lazy_walk_gives_what_the_decoder_gives() {
+        let mut rng = Rng(0x5eed_e7d5);
+        let (mut escapes, mut tags) = (0, [0u32; 4]);
+        for case in 0..20_000 {
+            // Increasing ids, gaps from 0 to past the one-byte delta (and
+            // now and then far past it), ends of every tag.
+            let mut bytes = Vec::new();
+            let (mut prev, mut want) = (None, Vec::new());
+            let mut id = (rng.next() % 100) as u32;
+            for _ in 0..rng.next() % 12 {
+                let (a, b) = ((rng.next() % 65536) as u16, (rng.next() % 65536) as u16);
+                let (s, t) = match rng.next() % 5 {
+                    0 => (0, u16::MAX),
+                    1 => (0, a.min(u16::MAX - 1)),
+                    2 => (a.max(1), u16::MAX),
+                    _ => (
+                        a.min(b).max(1),
+                        a.max(b).min(u16::MAX - 1).max(a.min(b).max(1)),
+                    ),
+                };
+                let base = prev.map_or(0, |p: u32| p + 1);
+                escapes += usize::from(id - base >= u32::from(DELTA_ESCAPE));
+                encode_entry(&mut bytes, prev, id, s, t);
+                want.push(RawEntry { mtr: id, s, t });
+                prev = Some(id);
+                let gap = match rng.next() % 6 {
+                    0 => 63 + rng.next() % 200,
+                    1 => rng.next() % 1_000_000,
+                    _ => rng.next() % 64,
+                };
+                id = id.saturating_add(1 + gap as u32);
+                if id == u32::MAX {
+                    break;
+                }
+            }
+            let full: Vec<RawEntry> = CellEntries {
+                rest: &bytes,
+                prev: None,
+            }
+            .collect();
+            assert_eq!(full, want, "case {case}: the decoder");
+            let mut lazy = CellEntries {
+                rest: &bytes,
+                prev: None,
+            };
+            let mut got = Vec::new();
+            while let Some((mtr, ends)) = lazy.next_lazy() {
+                let (s, t) = ends.get();
+                got.push(RawEntry { mtr, s, t });
+                tags[usize::from(ends.tag)] += 1;
+            }
+            assert_eq!(got, want, "case {case}: the lazy walk");
+        }
+        assert!(
+            escapes > 5_000 && tags.iter().all(|&n| n > 5_000),
+            "{escapes} {tags:?}"
+        );
     }
 }

@@ -114,7 +114,7 @@ impl fmt::Display for WriteError {
 impl core::error::Error for WriteError {}
 
 /// Appends one entry in canonical form (FORMAT.md §5.4).
-fn encode_entry(out: &mut Vec<u8>, prev: Option<u32>, id: u32, s: u16, t: u16) {
+pub(crate) fn encode_entry(out: &mut Vec<u8>, prev: Option<u32>, id: u32, s: u16, t: u16) {
     let base = prev.map_or(0, |p| p + 1);
     let delta = id - base;
     let tag = match (s == 0, t == u16::MAX) {

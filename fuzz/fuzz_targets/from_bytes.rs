@@ -46,9 +46,27 @@ fn exercise(m: &MtrMap<'_>, data: &[u8]) {
     }
 }
 
+/// On a file that parses, the planner's lazy walk of each cell reads what
+/// the decoder reads.
+fn lazy_walk(bytes: &[u8]) {
+    let Ok(f) = mtr_format::read::MtrFile::parse(bytes) else {
+        return;
+    };
+    for cell in (0..f.cell_count().saturating_add(2)).take(512) {
+        let mut lazy = f.cell_entries(cell);
+        let mut full = f.cell_entries(cell);
+        while let Some((mtr, ends)) = lazy.next_lazy() {
+            let e = full.next().expect("the decoder stops first");
+            assert_eq!((mtr, ends.get()), (e.mtr, (e.s, e.t)));
+        }
+        assert!(full.next().is_none(), "the lazy walk stops first");
+    }
+}
+
 fuzz_target!(|data: &[u8]| {
     if let Ok(m) = MtrMap::from_bytes(data) {
         exercise(&m, data);
+        lazy_walk(data);
     }
     if data.len() >= 96 {
         let mut v = data.to_vec();
@@ -58,6 +76,7 @@ fuzz_target!(|data: &[u8]| {
         v[16..20].copy_from_slice(&crc.to_le_bytes());
         if let Ok(m) = MtrMap::from_bytes(&v) {
             exercise(&m, data);
+            lazy_walk(&v);
         }
     }
 });

@@ -9,7 +9,8 @@
 //!   on the written bytes are checked against the compiler's in-memory
 //!   `Compiled` for every cell (free flag, entry list with s, t within the
 //!   stated quantization), every MTR (path vertices, length, points at the
-//!   vertices' parameters, overlaps).
+//!   vertices' parameters, overlaps); and the lazy walk the planner reads
+//!   cells with (`CellEntries::next_lazy`) against the decoder, every cell.
 use mtr_runtime::MtrMap;
 use mtrc::model::{CompileParams, Compiled};
 use mtrc::read::{ReadOptions, read_map};
@@ -28,6 +29,7 @@ const Q: f64 = 0.5 / 65535.0 + 1e-6;
 /// Runtime lookups on `bytes` equal the compiler's `c`, for every cell.
 pub fn check_lookups(c: &Compiled, bytes: &[u8]) {
     let m = MtrMap::from_bytes(bytes).unwrap_or_else(|e| panic!("{}: {e}", c.name));
+    let file = mtr_format::read::MtrFile::parse(bytes).unwrap();
     let g = &c.grid;
     assert_eq!((m.width(), m.height()), (g.width, g.height));
     assert_eq!(m.cell_size(), g.cell_size as f32);
@@ -74,6 +76,16 @@ pub fn check_lookups(c: &Compiled, bytes: &[u8]) {
         if i % 7 == 0 {
             assert_eq!(m.cell_at(m.cell_center(cell)), Some(cell));
         }
+        // The planner's walk (ids, ends read on demand) reads the stored
+        // entries the decoder reads.
+        let decoded: Vec<_> = file.cell_entries(cell).collect();
+        let mut lazy = file.cell_entries(cell);
+        let mut walked = Vec::new();
+        while let Some((mtr, ends)) = lazy.next_lazy() {
+            let (s, t) = ends.get();
+            walked.push(mtr_format::layout::RawEntry { mtr, s, t });
+        }
+        assert_eq!(walked, decoded, "{}: cell {i} lazy walk", c.name);
     }
     for mtr in &c.mtrs {
         let id = mtr.id;

@@ -868,18 +868,23 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 let cell = index(&map, xy);
                 let mut q = [f32::NAN; 2];
                 let mut seen = 0u32;
-                for e in map.raw_entries(cell) {
-                    if e.mtr > last {
+                // Ids up to the last neighbour; the ends only of the
+                // entries counted.
+                let mut entries = map.raw_entries(cell);
+                while let Some((id, ends)) = entries.next_lazy() {
+                    if id > last {
                         break;
                     }
-                    if e.mtr == mtr
+                    if id == mtr
                         && !again
                         && let Some(c0) = st.cnt[0].get_mut(i)
                     {
                         let at = (k, i, xy);
+                        let (s, t) = ends.get();
+                        let e = RawEntry { mtr: id, s, t };
                         Self::put_slot0(&map, &st.lin[0], r_far, w, c0, at, &mut q, e);
                     }
-                    let nb = st.neigh.iter().take(nn).position(|nb| nb.mtr == e.mtr);
+                    let nb = st.neigh.iter().take(nn).position(|nb| nb.mtr == id);
                     if let Some(j) = nb
                         && let (Some(sc), Some(tg)) = (score.get_mut(j), targets[p].get_mut(j))
                     {
@@ -888,7 +893,8 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                             seen |= 1 << j;
                             *tg += 1;
                             if let Some(cv) = cover.as_deref_mut() {
-                                cv.add_probe(p, j, e.s, e.t);
+                                let (s, t) = ends.get();
+                                cv.add_probe(p, j, s, t);
                             }
                         }
                     }
@@ -961,23 +967,26 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                     let mut v0 = EMPTY;
                     let mut has = 0u32;
                     let mut q = [f32::NAN; 2];
-                    for e in map.raw_entries(cell) {
-                        if e.mtr > last {
+                    // Ids up to the last slot; the ends only of the slots'.
+                    let mut entries = map.raw_entries(cell);
+                    while let Some((id, ends)) = entries.next_lazy() {
+                        if id > last {
                             break;
                         }
                         for c in 0..ns {
-                            if st.slot_mtr[c] == e.mtr {
+                            if st.slot_mtr[c] == id {
                                 if c == 0 {
                                     if q[0].is_nan() {
                                         q = centre(&map, xy);
                                     }
-                                    let (s, t) = (dequantize(e.s), dequantize(e.t));
+                                    let (s, t) = ends.get();
+                                    let (s, t) = (dequantize(s), dequantize(t));
                                     v0 = st.lin[0].clip(q, s, t, r_far);
                                     has |= 1;
                                 } else if has & (1 << c) == 0 {
                                     // One count per target, as for slot 0.
                                     has |= 1 << c;
-                                    read_ends[c] = (e.s, e.t);
+                                    read_ends[c] = ends.get();
                                 }
                             }
                         }
@@ -1268,11 +1277,18 @@ impl<'s, 'm, 'b, const H: usize> Core<'s, 'm, 'b, H> {
                 if let Some(held) = cells.as_deref().and_then(|cc| cc.get_slot(cell, c)) {
                     v = held;
                 } else {
-                    // Increasing MTR ids: the first id ≥ m ends the search.
-                    if let Some(e) = map.entries(cell).find(|e| e.mtr >= m)
-                        && e.mtr == m
-                    {
-                        v = lin.clip(centre(&map, xy), e.s, e.t, rf);
+                    // Increasing MTR ids: the first id ≥ m ends the search
+                    // (only its ends are read).
+                    let mut entries = map.raw_entries(cell);
+                    while let Some((id, ends)) = entries.next_lazy() {
+                        if id >= m {
+                            if id == m {
+                                let (s, t) = ends.get();
+                                let (s, t) = (dequantize(s), dequantize(t));
+                                v = lin.clip(centre(&map, xy), s, t, rf);
+                            }
+                            break;
+                        }
                     }
                     if let Some(cc) = cells.as_deref_mut() {
                         cc.put_slot(cell, c, v);
