@@ -340,9 +340,12 @@ pub(crate) fn best_bin(
     let split = first_above(prev, jlo, jhi);
     let (mut left, mut right) = (split, split); // next: left − 1 and right
     let mut best: Option<(usize, f32, f32, f32)> = None;
+    // The next bin's offset on each side, recomputed only for the side
+    // that moved.
+    let off_left = |left: usize| (left > jlo).then(|| (bin_centre(left - 1) - prev).abs());
+    let off_right = |right: usize| (right <= jhi).then(|| (bin_centre(right) - prev).abs());
+    let (mut l_off, mut r_off) = (off_left(left), off_right(right));
     loop {
-        let l_off = (left > jlo).then(|| (bin_centre(left - 1) - prev).abs());
-        let r_off = (right <= jhi).then(|| (bin_centre(right) - prev).abs());
         let (j, off) = match (l_off, r_off) {
             (Some(lo), Some(ro)) if lo <= ro => (left - 1, lo),
             (_, Some(ro)) => (right, ro),
@@ -351,8 +354,10 @@ pub(crate) fn best_bin(
         };
         if j < split {
             left -= 1;
+            l_off = off_left(left);
         } else {
             right += 1;
+            r_off = off_right(right);
         }
         let run = bins.get(j).copied().unwrap_or(0);
         if run <= 0 {
