@@ -1222,30 +1222,27 @@ mod tests {
     use crate::write::encode_entry;
     use alloc::vec::Vec;
 
-    /// A small xorshift, so the test needs no crate.
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> u64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            self.0
-        }
-    }
-
     #[test]
     fn the_lazy_walk_gives_what_the_decoder_gives() {
-        let mut rng = Rng(0x5eed_e7d5);
+        // Knuth's MMIX linear congruential generator, high bits, so the
+        // test needs no crate.
+        let mut state = 0x5eed_e7d5u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            state >> 16
+        };
         let (mut escapes, mut tags) = (0, [0u32; 4]);
         for case in 0..20_000 {
             // Increasing ids, gaps from 0 to past the one-byte delta (and
             // now and then far past it), ends of every tag.
             let mut bytes = Vec::new();
             let (mut prev, mut want) = (None, Vec::new());
-            let mut id = (rng.next() % 100) as u32;
-            for _ in 0..rng.next() % 12 {
-                let (a, b) = ((rng.next() % 65536) as u16, (rng.next() % 65536) as u16);
-                let (s, t) = match rng.next() % 5 {
+            let mut id = (next() % 100) as u32;
+            for _ in 0..next() % 12 {
+                let (a, b) = ((next() % 65536) as u16, (next() % 65536) as u16);
+                let (s, t) = match next() % 5 {
                     0 => (0, u16::MAX),
                     1 => (0, a.min(u16::MAX - 1)),
                     2 => (a.max(1), u16::MAX),
@@ -1259,10 +1256,10 @@ mod tests {
                 encode_entry(&mut bytes, prev, id, s, t);
                 want.push(RawEntry { mtr: id, s, t });
                 prev = Some(id);
-                let gap = match rng.next() % 6 {
-                    0 => 63 + rng.next() % 200,
-                    1 => rng.next() % 1_000_000,
-                    _ => rng.next() % 64,
+                let gap = match next() % 6 {
+                    0 => 63 + next() % 200,
+                    1 => next() % 1_000_000,
+                    _ => next() % 64,
                 };
                 id = id.saturating_add(1 + gap as u32);
                 if id == u32::MAX {
