@@ -73,6 +73,12 @@ pub(crate) fn best_subinterval(
 /// bin, so the same stop); the weight is computed where it cannot tell.
 #[inline]
 fn walk(so: Standoff, c: f32, step: f32, floor: f32, inside: impl Fn(f32) -> bool) -> f32 {
+    // A centre on the sub-interval's edge (about one walk in seven) stops
+    // before its first step: no lanes for it. `c + step` is the first
+    // lane's parameter, `c + (0 + 1)·step`, to the bit.
+    if !inside(c + step) {
+        return c;
+    }
     let mut at = c;
     loop {
         let (from, sure) = (at, so.at_least_lanes(at, step, floor));
