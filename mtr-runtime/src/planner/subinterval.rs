@@ -58,8 +58,8 @@ pub(crate) fn best_subinterval(
     if w < 1.0 || falls(s) || falls(t) {
         // Walk out from the chosen centre, one bin at a time, while the
         // weight stays within 0.9 of it (≤ BINS evaluations per side).
-        let lo = walk(so, c, -1.0 / b, floor, |u| u >= s);
-        let hi = walk(so, c, 1.0 / b, floor, |u| u <= t);
+        let lo = walk(so, c, -1.0 / b, floor, LANE_PASS, |u| u >= s);
+        let hi = walk(so, c, 1.0 / b, floor, LANE_PASS, |u| u <= t);
         s = if lo - 1.0 / b < s { s } else { lo };
         t = if hi + 1.0 / b > t { t } else { hi };
     }
@@ -69,10 +69,21 @@ pub(crate) fn best_subinterval(
 
 /// From the bin centre `c`, one bin (`step`) at a time while `inside` holds
 /// and the weight stays at least `floor`: the last centre reached. The
-/// division-free test runs on [`LANES`] bins at a time (the same test per
-/// bin, so the same stop); the weight is computed where it cannot tell.
+/// parameters are taken [`LANES`] at a time from a batch's start. With
+/// `lanes` the division-free test runs on the whole batch at once (vector
+/// lanes where the target has them), else bin by bin, as far as the walk
+/// goes (on a scalar core the lanes past the stop are wasted work): the
+/// same test per bin either way, so the same stop; the weight is computed
+/// where the test cannot tell.
 #[inline]
-fn walk(so: Standoff, c: f32, step: f32, floor: f32, inside: impl Fn(f32) -> bool) -> f32 {
+fn walk(
+    so: Standoff,
+    c: f32,
+    step: f32,
+    floor: f32,
+    lanes: bool,
+    inside: impl Fn(f32) -> bool,
+) -> f32 {
     // A centre on the sub-interval's edge (about one walk in seven) stops
     // before its first step: no lanes for it. `c + step` is the first
     // lane's parameter, `c + (0 + 1)·step`, to the bit.
@@ -81,10 +92,22 @@ fn walk(so: Standoff, c: f32, step: f32, floor: f32, inside: impl Fn(f32) -> boo
     }
     let mut at = c;
     loop {
-        let (from, sure) = (at, so.at_least_lanes(at, step, floor));
+        let from = at;
+        let sure = if lanes {
+            so.at_least_lanes(from, step, floor)
+        } else {
+            0
+        };
         for k in 0..LANES {
             let u = from + (k as f32 + 1.0) * step;
-            if !(inside(u) && (sure >> k & 1 == 1 || so.weight(u) >= floor)) {
+            let holds = |u: f32| {
+                (if lanes {
+                    sure >> k & 1 == 1
+                } else {
+                    so.at_least(u, floor)
+                }) || so.weight(u) >= floor
+            };
+            if !(inside(u) && holds(u)) {
                 return at;
             }
             at = u;
@@ -505,6 +528,53 @@ mod tests {
         let lo = libm::floorf(x).max(-1.0).min(last as f32 + 1.0) as i32;
         let hi = libm::ceilf(x).max(-1.0).min(last as f32 + 1.0) as i32;
         (lo, hi)
+    }
+
+    #[test]
+    fn the_walk_stops_alike_with_and_without_lanes() {
+        let mut rng = Rng(0x5eed_3a1c);
+        let b = BINS as f32;
+        let (mut walked, mut weight_stops) = (0u32, 0u32);
+        for case in 0..40_000 {
+            let len = 20.0 + 200.0 * rng.f();
+            let lin = Lin {
+                f: rng.f(),
+                p: [50.0, 50.0],
+                tau: [0.6, 0.8],
+                len,
+            };
+            let v = 1.0 + 30.0 * rng.f();
+            let grp = Group {
+                c: [50.0 + 40.0 * (rng.f() - 0.5), 50.0 + 40.0 * (rng.f() - 0.5)],
+                cov: [v, 0.3 * v * (rng.f() - 0.5), v * (0.2 + rng.f())],
+                n: 10,
+            };
+            let so = if case % 8 == 0 {
+                Standoff::new(LIN0, GROUP0, 0.0)
+            } else {
+                Standoff::new(lin, grp, 0.2 + rng.f())
+            };
+            let c = bin_centre((rng.next() % BINS as u64) as usize);
+            let (s, t) = (c - rng.f() * 0.6, c + rng.f() * 0.6);
+            let floor = 0.9 * so.weight(c);
+            for step in [-1.0 / b, 1.0 / b] {
+                let inside = |u: f32| s <= u && u <= t;
+                let with = walk(so, c, step, floor, true, inside);
+                let without = walk(so, c, step, floor, false, inside);
+                assert_eq!(
+                    with.to_bits(),
+                    without.to_bits(),
+                    "case {case}, step {step}"
+                );
+                walked += u32::from(with != c);
+                let next = with + step;
+                weight_stops += u32::from(inside(next) && with != c);
+            }
+        }
+        assert!(
+            walked > 20_000 && weight_stops > 5_000,
+            "{walked} {weight_stops}"
+        );
     }
 
     #[test]
