@@ -530,29 +530,36 @@ mod tests {
         (lo, hi)
     }
 
+    /// The stand-off of a group of ten near a straight path through
+    /// (50, 50), of random length, spread and cone: the cases the scan and
+    /// the cut walk are tested on.
+    fn group_standoff(rng: &mut Rng) -> Standoff {
+        let len = 20.0 + 200.0 * rng.f();
+        let lin = Lin {
+            f: rng.f(),
+            p: [50.0, 50.0],
+            tau: [0.6, 0.8],
+            len,
+        };
+        let v = 1.0 + 30.0 * rng.f();
+        let grp = Group {
+            c: [50.0 + 40.0 * (rng.f() - 0.5), 50.0 + 40.0 * (rng.f() - 0.5)],
+            cov: [v, 0.3 * v * (rng.f() - 0.5), v * (0.2 + rng.f())],
+            n: 10,
+        };
+        Standoff::new(lin, grp, 0.2 + rng.f())
+    }
+
     #[test]
     fn the_walk_stops_alike_with_and_without_lanes() {
         let mut rng = Rng(0x5eed_3a1c);
         let b = BINS as f32;
         let (mut walked, mut weight_stops) = (0u32, 0u32);
         for case in 0..40_000 {
-            let len = 20.0 + 200.0 * rng.f();
-            let lin = Lin {
-                f: rng.f(),
-                p: [50.0, 50.0],
-                tau: [0.6, 0.8],
-                len,
-            };
-            let v = 1.0 + 30.0 * rng.f();
-            let grp = Group {
-                c: [50.0 + 40.0 * (rng.f() - 0.5), 50.0 + 40.0 * (rng.f() - 0.5)],
-                cov: [v, 0.3 * v * (rng.f() - 0.5), v * (0.2 + rng.f())],
-                n: 10,
-            };
             let so = if case % 8 == 0 {
                 Standoff::new(LIN0, GROUP0, 0.0)
             } else {
-                Standoff::new(lin, grp, 0.2 + rng.f())
+                group_standoff(&mut rng)
             };
             let c = bin_centre((rng.next() % BINS as u64) as usize);
             let (s, t) = (c - rng.f() * 0.6, c + rng.f() * 0.6);
@@ -780,20 +787,7 @@ mod tests {
             let so = if case % 2 == 0 {
                 Standoff::new(LIN0, GROUP0, 0.0)
             } else {
-                let len = 20.0 + 200.0 * rng.f();
-                let lin = Lin {
-                    f: rng.f(),
-                    p: [50.0, 50.0],
-                    tau: [0.6, 0.8],
-                    len,
-                };
-                let v = 1.0 + 30.0 * rng.f();
-                let grp = Group {
-                    c: [50.0 + 40.0 * (rng.f() - 0.5), 50.0 + 40.0 * (rng.f() - 0.5)],
-                    cov: [v, 0.3 * v * (rng.f() - 0.5), v * (0.2 + rng.f())],
-                    n: 10,
-                };
-                Standoff::new(lin, grp, 0.2 + rng.f())
+                group_standoff(&mut rng)
             };
             let got = best_bin(&iv, win, prev, so, &mut bins);
             let want = every_bin(&iv, win, prev, so);
