@@ -11,6 +11,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::BINS;
+use super::memory::EMPTY;
 use super::standoff::{LANES, Standoff};
 use crate::fmath::{max_sel, min_sel};
 
@@ -100,14 +101,15 @@ fn walk(
         };
         for k in 0..LANES {
             let u = from + (k as f32 + 1.0) * step;
-            let holds = |u: f32| {
-                (if lanes {
-                    sure >> k & 1 == 1
-                } else {
-                    so.at_least(u, floor)
-                }) || so.weight(u) >= floor
+            if !inside(u) {
+                return at;
+            }
+            let sure_here = if lanes {
+                sure >> k & 1 == 1
+            } else {
+                so.at_least(u, floor)
             };
-            if !(inside(u) && holds(u)) {
+            if !(sure_here || so.weight(u) >= floor) {
                 return at;
             }
             at = u;
@@ -207,14 +209,14 @@ fn count_scalar(iv: &[[f32; 2]], (wlo, whi): (f32, f32), bins: &mut [i32; BINS +
 /// [`count_scalar`] in chunks of [`CHUNK`] intervals: first every
 /// interval's bins, with no branch and no float-to-integer conversion
 /// ([`floor_lanes`], [`ceil_lanes`]), so the compiler puts them on vector
-/// lanes, then the difference array. A short last chunk is padded with an
-/// interval that meets no window (`[1, 0]`: clipped, its start is at
+/// lanes, then the difference array. A short last chunk is padded with
+/// [`EMPTY`], which meets no window (`[1, 0]`: clipped, its start is at
 /// least 1 and its end at most 0).
 fn count_lanes(iv: &[[f32; 2]], (wlo, whi): (f32, f32), bins: &mut [i32; BINS + 1]) -> bool {
     let (b, last) = (BINS as f32, BINS as i32 - 1);
     let mut any = false;
     for chunk in iv.chunks(CHUNK) {
-        let mut ends = [[1.0f32, 0.0]; CHUNK];
+        let mut ends = [EMPTY; CHUNK];
         for (e, &v) in ends.iter_mut().zip(chunk) {
             *e = v;
         }
@@ -469,9 +471,6 @@ mod tests {
         Some(best.map(|(j, score, _, w)| (j, score, w)))
     }
 
-    /// An interval that holds nothing (start above end).
-    const EMPTY_IV: [f32; 2] = [1.0, 0.0];
-
     /// What [`best_subinterval`] returns.
     type Step = (f32, f32, u32, (f32, f32));
 
@@ -691,7 +690,7 @@ mod tests {
             let iv: Vec<[f32; 2]> = (0..n)
                 .map(|_| {
                     if rng.next().is_multiple_of(10) {
-                        EMPTY_IV
+                        EMPTY
                     } else {
                         let (a, z) = (end(&mut rng), end(&mut rng));
                         if rng.next().is_multiple_of(4) {
